@@ -2,13 +2,14 @@
 //! eigenvalues of the longitudinal `(U, W, q, theta)` and lateral `(V, p, r,
 //! phi)` blocks of the 9-state `A` (bench workload W4).
 //!
-//! The grid is a product of a speed range and an altitude range. Each speed
-//! is one warm-start chain over the altitudes (each trim starts from the
-//! previous altitude's trim), so the result does not depend on how the rows
-//! are split between threads: the output is identical on 1 or 2 threads.
-//! Rows are computed in parallel (rayon) in chunks and written in order, so
-//! memory stays bounded whatever the grid size. A point that does not trim
-//! is recorded with its reason and the sweep goes on; the next point of its
+//! The grid is a product of a speed range and an altitude range. Along each
+//! speed the trims form warm-start chains over the altitudes (each trim
+//! starts from the previous altitude's trim), restarted cold every
+//! [`CHAIN_LENGTH`] altitudes. The chains are fixed by the grid, not by the
+//! threads, so the output is identical on 1 or 2 threads. Chains are computed
+//! in parallel (rayon) a chunk at a time and written in order, so memory
+//! stays bounded whatever the grid size. A point that does not trim is
+//! recorded with its reason and the sweep goes on; the next point of its
 //! chain starts cold.
 
 use crate::aerodynamics::AeroModel;
@@ -508,17 +509,27 @@ pub fn sweep_point<A: AeroModel + ModelChecks>(
     Ok((t, p))
 }
 
-/// One speed row: a warm-start chain over the altitudes (or every point
-/// cold when `warm` is false).
-pub fn sweep_row<A: AeroModel + ModelChecks>(
+/// Longest warm-start chain of a sweep: along each speed row the trims
+/// chain over at most this many consecutive altitudes, then the next
+/// altitude starts cold. The chains are fixed by the grid alone, so the
+/// results do not depend on the number of threads, and the sweep holds at
+/// most `chunk * CHAIN_LENGTH` points in memory whatever the grid's size.
+pub const CHAIN_LENGTH: usize = 256;
+
+/// Altitudes `k0..k1` of one speed row: a warm-start chain (each trim
+/// starts from the previous one; a failed point restarts the chain cold),
+/// or every point cold when `warm` is false.
+pub fn sweep_segment<A: AeroModel + ModelChecks>(
     ac: &NonlinearAircraft<A>,
     v: f64,
     altitudes: &Range,
+    k0: usize,
+    k1: usize,
     warm: bool,
 ) -> Vec<SweepPoint> {
-    let mut out = Vec::with_capacity(altitudes.count);
+    let mut out = Vec::with_capacity(k1.saturating_sub(k0));
     let mut start: Option<TrimPoint> = None;
-    for k in 0..altitudes.count {
+    for k in k0..k1 {
         let h = altitudes.value(k);
         let r = sweep_point(ac, v, h, if warm { start } else { None });
         let result = match r {
@@ -540,10 +551,35 @@ pub fn sweep_row<A: AeroModel + ModelChecks>(
     out
 }
 
-/// Sweep the grid `speeds x altitudes`: rows (speeds) computed in parallel
-/// in chunks of `chunk` rows, each row handed to `sink` in order. Returns the
-/// number of points that trimmed. `sink` may stop the sweep by returning an
-/// error (e.g. a write failure), which is passed on.
+/// One whole speed row, as [`sweep`] computes it: warm-start chains of at
+/// most [`CHAIN_LENGTH`] altitudes (or every point cold when `warm` is
+/// false).
+pub fn sweep_row<A: AeroModel + ModelChecks>(
+    ac: &NonlinearAircraft<A>,
+    v: f64,
+    altitudes: &Range,
+    warm: bool,
+) -> Vec<SweepPoint> {
+    let mut out = Vec::with_capacity(altitudes.count);
+    for (k0, k1) in segments(altitudes.count) {
+        out.extend(sweep_segment(ac, v, altitudes, k0, k1, warm));
+    }
+    out
+}
+
+/// The chains `[k0, k1)` of a row of `n` altitudes.
+fn segments(n: usize) -> impl Iterator<Item = (usize, usize)> {
+    (0..n.div_ceil(CHAIN_LENGTH)).map(move |s| (s * CHAIN_LENGTH, ((s + 1) * CHAIN_LENGTH).min(n)))
+}
+
+/// Sweep the grid `speeds x altitudes` in row-major order (speed outer,
+/// altitude inner). The work is cut into chains (a speed and at most
+/// [`CHAIN_LENGTH`] consecutive altitudes, see [`sweep_segment`]), computed
+/// in parallel `chunk` chains at a time and handed to `sink` in grid order,
+/// so memory stays bounded (streaming) and the output does not depend on the
+/// number of threads. Returns the number of points that trimmed. `sink` may
+/// stop the sweep by returning an error (e.g. a write failure), which is
+/// passed on.
 pub fn sweep<A, F>(
     ac: &NonlinearAircraft<A>,
     speeds: &Range,
@@ -559,17 +595,24 @@ where
     speeds.validate("speed")?;
     altitudes.validate("altitude")?;
     let chunk = chunk.max(1);
+    let per_row = altitudes.count.div_ceil(CHAIN_LENGTH);
+    let units = speeds.count * per_row;
     let mut trimmed = 0;
     let mut i0 = 0;
-    while i0 < speeds.count {
-        let i1 = (i0 + chunk).min(speeds.count);
-        let rows: Vec<Vec<SweepPoint>> = (i0..i1)
+    while i0 < units {
+        let i1 = (i0 + chunk).min(units);
+        let parts: Vec<Vec<SweepPoint>> = (i0..i1)
             .into_par_iter()
-            .map(|i| sweep_row(ac, speeds.value(i), altitudes, warm))
+            .map(|i| {
+                let (row, s) = (i / per_row, i % per_row);
+                let k0 = s * CHAIN_LENGTH;
+                let k1 = (k0 + CHAIN_LENGTH).min(altitudes.count);
+                sweep_segment(ac, speeds.value(row), altitudes, k0, k1, warm)
+            })
             .collect();
-        for row in &rows {
-            trimmed += row.iter().filter(|p| p.result.is_ok()).count();
-            sink(row)?;
+        for part in &parts {
+            trimmed += part.iter().filter(|p| p.result.is_ok()).count();
+            sink(part)?;
         }
         i0 = i1;
     }
@@ -688,5 +731,54 @@ mod tests {
             [(-1.0, 0.0), (1.0, 0.0), (2.0, 0.0), (2.0, 0.0)]
         );
         assert_eq!(eigenvalues4(&Matrix4::zeros()), [(0.0, 0.0); 4]);
+    }
+}
+
+#[cfg(test)]
+mod chain_tests {
+    use super::*;
+
+    fn trainer() -> NonlinearAircraft<crate::buildup::BuildUp> {
+        crate::buildup::load(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/aircraft/trainer.toml"
+        ))
+        .expect("trainer loads")
+    }
+
+    fn collect(ac: &NonlinearAircraft<crate::buildup::BuildUp>, chunk: usize) -> Vec<SweepPoint> {
+        let speeds = Range::parse("speed", "50:60:2").unwrap();
+        let alts = Range::parse("altitude", "0:3000:300").unwrap();
+        let mut all = Vec::new();
+        sweep(ac, &speeds, &alts, true, chunk, |part| {
+            all.extend_from_slice(part);
+            Ok(())
+        })
+        .unwrap();
+        all
+    }
+
+    #[test]
+    fn long_rows_are_cut_into_fixed_chains_independent_of_the_chunk() {
+        let ac = trainer();
+        let a = collect(&ac, 1);
+        let b = collect(&ac, 7);
+        assert_eq!(a.len(), 600);
+        assert_eq!(a, b);
+        // grid order: speed outer, altitude inner
+        assert_eq!(a[299].speed, 50.0);
+        assert_eq!(a[300].speed, 60.0);
+        assert_eq!(a[300].altitude, 0.0);
+        // the chain restarts cold at altitude index CHAIN_LENGTH: that point
+        // equals a cold trim, its neighbour a warm one
+        let alts = Range::parse("altitude", "0:3000:300").unwrap();
+        let h = alts.value(CHAIN_LENGTH);
+        let (_, cold) = sweep_point(&ac, 50.0, h, None).unwrap();
+        assert_eq!(a[CHAIN_LENGTH].result.as_ref().unwrap(), &cold);
+        let (_, cold_prev) = sweep_point(&ac, 50.0, alts.value(CHAIN_LENGTH - 1), None).unwrap();
+        let warm_prev = a[CHAIN_LENGTH - 1].result.as_ref().unwrap();
+        assert!(warm_prev.iterations < cold_prev.iterations);
+        // and sweep_row gives the same row
+        assert_eq!(sweep_row(&ac, 50.0, &alts, true), a[..300].to_vec());
     }
 }
