@@ -127,6 +127,48 @@ pub fn invert_checked<const N: usize>(
     Ok(inv)
 }
 
+/// Value of [`mass_condition`] at which a report warns that `M` is nearly
+/// singular (an aerodynamic `v'`-derivative all but cancels the mass); `M`
+/// is refused when its own condition number exceeds `1e14`.
+pub const ILL_CONDITIONED: f64 = 1e8;
+
+/// How close the 9-state `M = dF/dx'` is to singular, as the 1-norm
+/// condition number of `R^-1 M`, with `R = diag(m I, J, S321(e0))` the
+/// rigid-body part of `M` (its blocks `M[3..6, 3..6]` and `M[6..9, 6..9]`,
+/// and `m I` for the force rows): this is `I` plus the aerodynamic
+/// `v'`-derivatives (alpha-dot, beta-dot, u-dot) over the mass, so it does
+/// not depend on units, is about 1 for an ordinary aircraft, and grows like
+/// `1 / eps` when a pivot such as `m1 - c1 CZ_alphadot` of (2.104a) is `eps`
+/// times `m1`. `mass` is `m` (kg). Infinite when `M` has no inverse.
+pub fn mass_condition(m: &SMatrix<f64, N_STATES, N_STATES>, mass: f64) -> f64 {
+    if m.iter().any(|x| !x.is_finite()) || !(mass.is_finite() && mass > 0.0) {
+        return f64::INFINITY;
+    }
+    let mut r = SMatrix::<f64, N_STATES, N_STATES>::zeros();
+    for i in 0..3 {
+        r[(i, i)] = mass;
+        for j in 0..3 {
+            r[(3 + i, 3 + j)] = m[(3 + i, 3 + j)];
+            r[(6 + i, 6 + j)] = m[(6 + i, 6 + j)];
+        }
+    }
+    let n = match r.try_inverse() {
+        Some(ri) => ri * m,
+        None => return f64::INFINITY,
+    };
+    match n.try_inverse() {
+        Some(inv) => {
+            let c = norm1(&n) * norm1(&inv);
+            if c.is_finite() {
+                c
+            } else {
+                f64::INFINITY
+            }
+        }
+        None => f64::INFINITY,
+    }
+}
+
 /// The 1-norm (largest absolute column sum) of a matrix.
 pub fn norm1<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> f64 {
     (0..C)
@@ -339,8 +381,10 @@ pub fn linearize_rigid_fast<A: AeroModel>(
     let finv = fblk
         .try_inverse()
         .filter(|fi| norm1(&fblk) * norm1(fi) < 1e14)
-        .ok_or_else(|| {
-            sing(diagnose_mass_matrix(&m).unwrap_or_else(|| "force block of M is singular".into()))
+        .ok_or_else(|| Error::SingularMass {
+            condition: diagnose_mass_matrix(&m)
+                .unwrap_or_else(|| "force block of M is singular".into()),
+            cond: mass_condition(&m, ac.mass.m),
         })?;
     let jinv = j
         .try_inverse()

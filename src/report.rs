@@ -286,6 +286,11 @@ pub struct LinearizeReport {
     /// When it does not, the largest coupling entries (at most
     /// [`LARGEST_COUPLINGS`]), largest first; empty otherwise.
     pub largest_couplings: Vec<CouplingEntry>,
+    /// How close `M` is to singular
+    /// ([`crate::linearize::mass_condition`]); the text
+    /// report warns above [`crate::linearize::ILL_CONDITIONED`] (the JSON
+    /// schema is fixed and does not carry it).
+    pub mass_condition: f64,
 }
 
 fn lon_row_names() -> [&'static str; 4] {
@@ -308,6 +313,7 @@ pub fn linearize_report(ac: &DerivativeAircraft) -> Result<LinearizeReport> {
     let sc = ChapterScaling::of(ac);
     let full = NamedSystem::new(&lin, row::NAMES);
     let max_coupling = chapter::max_coupling(&lin, &sc);
+    let mass_condition = crate::linearize::mass_condition(&lin.m, ac.mass.m);
     if chapter::decouples(&lin, &sc) {
         let lon = chapter::project_longitudinal(&lin, &sc)?;
         let lat = chapter::project_lateral(&lin, &sc)?;
@@ -343,6 +349,7 @@ pub fn linearize_report(ac: &DerivativeAircraft) -> Result<LinearizeReport> {
                 lateral_differences,
             }),
             largest_couplings: Vec::new(),
+            mass_condition,
         })
     } else {
         let mut entries = chapter::coupling_entries(&lin, &sc);
@@ -356,6 +363,7 @@ pub fn linearize_report(ac: &DerivativeAircraft) -> Result<LinearizeReport> {
             max_coupling,
             decoupled: None,
             largest_couplings: entries,
+            mass_condition,
         })
     }
 }
@@ -392,6 +400,16 @@ impl LinearizeReport {
         let mut o = String::new();
         let _ = writeln!(o, "Aircraft: {}", self.aircraft);
         let _ = writeln!(o, "{}", reference_line(&self.reference));
+        if self.mass_condition > crate::linearize::ILL_CONDITIONED {
+            let _ = writeln!(
+                o,
+                "WARNING: M = dF/dx' is nearly singular: condition number of M relative to its \
+                 rigid-body part\ndiag(m I, J, S321) is {:.3e} (an aerodynamic v'-derivative, \
+                 such as c1 CZ_alphadot against m1,\nall but cancels the mass); A and B have a \
+                 correspondingly fast, stiff mode.",
+                self.mass_condition
+            );
+        }
         match &self.decoupled {
             Some(d) => {
                 let _ = writeln!(

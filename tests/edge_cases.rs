@@ -1,0 +1,118 @@
+//! Numerical edge cases of the linearization (issue 'Hardening', item 2):
+//! a nearly singular `M`, pitch attitudes at and near 90 degrees. Each is
+//! either reported with the number that shows it or computed finite, never
+//! passed on as NaN in a matrix.
+//!
+//! Expected values come from hand derivations stated at each test, not from
+//! the code under test.
+
+use flightlin::aircraft_file::default_aircraft;
+use flightlin::linearize::{linearize_aircraft, mass_condition, ILL_CONDITIONED};
+use flightlin::report::linearize_report;
+use flightlin::stability_derivatives::DerivativeAircraft;
+use flightlin::Error;
+use nalgebra::SVector;
+
+/// The value of `CZ_alphadot` that makes `M` singular, by hand: with
+/// `alphadot = W' c / (2 Vref^2)` (2.82) the Z row of `M` along `W'` is
+/// `m - qbar S c CZ_alphadot / (2 Vref^2)` (the chapter's `m1 - c1
+/// CZ_alphadot`, (2.104a), times `qbar S`), and with the Navion's zero
+/// `udot` derivatives it is the only entry of the `W'` pivot.
+fn singular_cz_alphadot(ac: &DerivativeAircraft) -> f64 {
+    let r = &ac.reference;
+    let qbar_s = 0.5 * r.rho * r.speed * r.speed * ac.geometry.s;
+    2.0 * ac.mass.m * r.speed * r.speed / (qbar_s * ac.geometry.c)
+}
+
+fn with_pivot(eps: f64) -> DerivativeAircraft {
+    let mut ac = default_aircraft().unwrap();
+    let cz = singular_cz_alphadot(&ac) * (1.0 - eps);
+    ac.derivatives.set("CZ_alphadot", cz).unwrap();
+    ac
+}
+
+#[test]
+fn ordinary_aircraft_has_a_mass_condition_near_one() {
+    let ac = default_aircraft().unwrap();
+    let lin = linearize_aircraft(
+        &ac.rigid_aircraft(),
+        &ac.reference.x0(),
+        &SVector::<f64, 4>::zeros(),
+    )
+    .unwrap();
+    let c = mass_condition(&lin.m, ac.mass.m);
+    // M = diag(m I, J, S) + small alpha-dot terms: R^-1 M is I plus a few
+    // percent, so its condition number is between 1 and 2.
+    assert!((1.0..2.0).contains(&c), "{c}");
+    let text = linearize_report(&ac).unwrap().to_text();
+    assert!(!text.contains("nearly singular"));
+}
+
+#[test]
+fn a_nearly_cancelled_alpha_dot_pivot_is_measured_and_warned_about() {
+    for eps in [1e-3, 1e-6, 1e-9, 1e-11] {
+        let ac = with_pivot(eps);
+        let lin = linearize_aircraft(
+            &ac.rigid_aircraft(),
+            &ac.reference.x0(),
+            &SVector::<f64, 4>::zeros(),
+        )
+        .unwrap();
+        // the W' pivot of R^-1 M is eps (hand value above), so the 1-norm
+        // condition number is of order 1/eps
+        let c = mass_condition(&lin.m, ac.mass.m);
+        assert!(c > 0.3 / eps && c < 30.0 / eps, "eps {eps}: {c}");
+        assert!(lin.a.iter().all(|x| x.is_finite()), "eps {eps}");
+        // the W' equation is eps times its usual size: the A row of W grows
+        // like 1/eps (a fast, stiff mode), finite
+        let text = linearize_report(&ac).unwrap().to_text();
+        assert_eq!(
+            text.contains("nearly singular"),
+            c > ILL_CONDITIONED,
+            "eps {eps}: {text}"
+        );
+        if c > ILL_CONDITIONED {
+            assert!(text.contains(&format!("{c:.3e}")), "{text}");
+        }
+    }
+}
+
+#[test]
+fn an_exactly_cancelled_alpha_dot_pivot_is_a_typed_error() {
+    let ac = with_pivot(0.0);
+    match linearize_report(&ac) {
+        Err(Error::SingularMass { condition, cond }) => {
+            assert!(condition.contains("alpha-dot"), "{condition}");
+            assert!(cond.is_nan() || cond > 1e14, "{cond}");
+        }
+        other => panic!("expected SingularMass, got {other:?}"),
+    }
+}
+
+#[test]
+fn pitch_at_ninety_degrees_is_the_euler_singularity_and_near_it_is_finite() {
+    for (theta, singular) in [
+        (std::f64::consts::FRAC_PI_2, true),
+        (std::f64::consts::FRAC_PI_2 - 1e-10, true),
+        (-std::f64::consts::FRAC_PI_2, true),
+        (89.9f64.to_radians(), false),
+        (-89.0f64.to_radians(), false),
+    ] {
+        let mut ac = default_aircraft().unwrap();
+        ac.reference.theta = theta;
+        ac.reference.alpha = 0.0;
+        let r = linearize_report(&ac);
+        if singular {
+            match r {
+                Err(Error::EulerSingularity { cos_theta, .. }) => {
+                    assert!(cos_theta < 1e-8, "{cos_theta}")
+                }
+                other => panic!("theta {theta}: expected EulerSingularity, got {other:?}"),
+            }
+        } else {
+            let rep = r.unwrap_or_else(|e| panic!("theta {theta}: {e}"));
+            let text = rep.to_text();
+            assert!(!text.contains("NaN") && !text.contains("inf"), "{text}");
+        }
+    }
+}
