@@ -149,11 +149,14 @@ pub fn default_aircraft() -> Result<DerivativeAircraft> {
 /// Parse and validate the text of an aircraft file; `path` is used in the
 /// messages only.
 pub fn parse(text: &str, format: FileFormat, path: &str) -> Result<DerivativeAircraft> {
-    let root = match format {
-        FileFormat::Toml => parse_toml(text, path)?,
-        FileFormat::Json => parse_json(text, path)?,
+    let (root, keys) = match format {
+        FileFormat::Toml => (parse_toml(text, path)?, KeyIndex::Toml(text)),
+        FileFormat::Json => {
+            let (root, offsets) = parse_json(text, path)?;
+            (root, KeyIndex::Json(text, offsets))
+        }
     };
-    let r = Walker { path };
+    let r = Walker { path, keys };
     r.aircraft(&root)
 }
 
@@ -231,7 +234,7 @@ fn parse_toml(text: &str, path: &str) -> Result<Node> {
 /// parses each number literal with Rust's correctly rounded `f64` parser
 /// (serde_json without its `float_roundtrip` feature can be one ulp off for
 /// 17-digit numbers, which would break exact round trips).
-fn parse_json(text: &str, path: &str) -> Result<Node> {
+fn parse_json(text: &str, path: &str) -> Result<(Node, Vec<(String, usize)>)> {
     if let Err(e) = serde_json::from_str::<serde::de::IgnoredAny>(text) {
         return Err(Error::File {
             path: path.into(),
@@ -247,11 +250,14 @@ fn parse_json(text: &str, path: &str) -> Result<Node> {
         text,
         bytes: text.as_bytes(),
         pos: 0,
+        stack: Vec::new(),
+        keys: Vec::new(),
     };
-    r.value().map_err(|reason| Error::File {
+    let root = r.value().map_err(|reason| Error::File {
         path: path.into(),
         reason,
-    })
+    })?;
+    Ok((root, r.keys))
 }
 
 /// A reader of JSON text that serde_json has already accepted as valid.
@@ -259,6 +265,10 @@ struct JsonReader<'t> {
     text: &'t str,
     bytes: &'t [u8],
     pos: usize,
+    /// The keys of the objects being read, outermost first.
+    stack: Vec<String>,
+    /// Every key read, as a dotted path (`mass.m`), with its byte offset.
+    keys: Vec<(String, usize)>,
 }
 
 impl JsonReader<'_> {
@@ -311,16 +321,27 @@ impl JsonReader<'_> {
                 }
                 loop {
                     self.skip_ws();
-                    let at = self.here();
+                    let offset = self.pos;
                     let key = self.string()?;
                     if entries.iter().any(|(k, _)| *k == key) {
-                        return Err(format!("duplicate key `{key}` at {at}"));
+                        let (l, c) = line_col(self.text, offset);
+                        return Err(format!(
+                            "line {l}: duplicate key `{key}` (line {l}, column {c})"
+                        ));
                     }
+                    let mut dotted = self.stack.join(".");
+                    if !dotted.is_empty() {
+                        dotted.push('.');
+                    }
+                    dotted.push_str(&key);
+                    self.keys.push((dotted, offset));
                     if self.peek() == Some(b':') {
                         self.pos += 1;
                     }
-                    let v = self.value()?;
-                    entries.push((key, v));
+                    self.stack.push(key.clone());
+                    let v = self.value();
+                    self.stack.pop();
+                    entries.push((key, v?));
                     match self.peek() {
                         Some(b',') => self.pos += 1,
                         _ => {
@@ -384,6 +405,70 @@ impl JsonReader<'_> {
 
 struct Walker<'p> {
     path: &'p str,
+    keys: KeyIndex<'p>,
+}
+
+/// Where the keys of a parsed file are, for the line numbers of messages.
+enum KeyIndex<'t> {
+    /// TOML text: looked up (only when an error is reported) with
+    /// [`toml_key_line`].
+    Toml(&'t str),
+    /// JSON text and the byte offset of every key, by dotted path.
+    Json(&'t str, Vec<(String, usize)>),
+}
+
+impl KeyIndex<'_> {
+    /// The 1-based line of `key` in `table` (`""` for the top level).
+    fn line(&self, table: &str, key: &str) -> Option<usize> {
+        let mut segments: Vec<&str> = Vec::new();
+        if !table.is_empty() {
+            segments.push(table);
+        }
+        segments.push(key);
+        match self {
+            KeyIndex::Toml(text) => toml_key_line(text, &segments),
+            KeyIndex::Json(text, offsets) => {
+                let dotted = segments.join(".");
+                offsets
+                    .iter()
+                    .find(|(k, _)| *k == dotted)
+                    .map(|(_, o)| line_col(text, *o).0)
+            }
+        }
+    }
+}
+
+/// The 1-based line where the TOML key at `path` is written: `path` is the
+/// chain of keys from the top level (`["aero", "CL", "alpha"]`), a
+/// segment that is a whole number indexes an array (`["aero", "Cm",
+/// "tables", "0", "values", "2"]`, an element's own line). `None` when the
+/// text is not valid TOML or has no such key. Used for the line numbers of
+/// the loaders' messages (only when an error is reported).
+pub fn toml_key_line(text: &str, path: &[&str]) -> Option<usize> {
+    use toml::de::{DeTable, DeValue};
+    let root = DeTable::parse(text).ok()?;
+    let mut offset: Option<usize> = None;
+    let mut table: Option<&DeTable<'_>> = Some(root.get_ref());
+    let mut array: Option<&toml::de::DeArray<'_>> = None;
+    for seg in path {
+        let value = if let Some(t) = table.take() {
+            let (k, v) = t.iter().find(|(k, _)| k.get_ref().as_ref() == *seg)?;
+            offset = Some(k.span().start);
+            v
+        } else if let Some(a) = array.take() {
+            let v = a.get(seg.parse::<usize>().ok()?)?;
+            offset = Some(v.span().start);
+            v
+        } else {
+            return None;
+        };
+        match value.get_ref() {
+            DeValue::Table(t) => table = Some(t),
+            DeValue::Array(a) => array = Some(a),
+            _ => {}
+        }
+    }
+    offset.map(|o| line_col(text, o).0)
 }
 
 /// The table (without brackets) in which a validated field lives.
@@ -447,6 +532,15 @@ impl Walker<'_> {
         }
     }
 
+    /// An error about `key` of `table`, with the key's line when known
+    /// (`line N: ` before the reason).
+    fn err_at(&self, table: &str, key: &str, reason: String) -> Error {
+        match self.keys.line(table, key) {
+            Some(l) => self.err(format!("line {l}: {reason}")),
+            None => self.err(reason),
+        }
+    }
+
     /// Refuse any key of `entries` that is not allowed in `table`.
     fn check_keys(&self, table: &str, entries: &[(String, Node)]) -> Result<()> {
         let allowed = allowed_in(table);
@@ -480,7 +574,7 @@ impl Walker<'_> {
                      coefficients, e.g. CZ_alpha = -(CL_alpha + CD0) in stability axes; `Cl_*` is the rolling moment)",
                 );
             }
-            return Err(self.err(reason));
+            return Err(self.err_at(table, k, reason));
         }
         Ok(())
     }
@@ -501,10 +595,14 @@ impl Walker<'_> {
                 self.check_keys(name, t)?;
                 Ok(Some(t.as_slice()))
             }
-            Some(other) => Err(self.err(format!(
-                "`{name}` must be a table ([{name}]), found {}",
-                other.kind()
-            ))),
+            Some(other) => Err(self.err_at(
+                "",
+                name,
+                format!(
+                    "`{name}` must be a table ([{name}]), found {}",
+                    other.kind()
+                ),
+            )),
             None if optional => Ok(None),
             None => Err(self.err(format!("missing required table [{name}]"))),
         }
@@ -521,15 +619,23 @@ impl Walker<'_> {
         match Self::find(entries, key) {
             None => Ok(None),
             Some(Node::Number(x)) if x.is_finite() => Ok(Some(*x)),
-            Some(Node::Number(x)) => Err(self.err(format!(
-                "`{key}` {} must be a finite number ({unit}), found {x}",
-                where_(table)
-            ))),
-            Some(other) => Err(self.err(format!(
-                "`{key}` {} must be a number ({unit}), found {}",
-                where_(table),
-                other.kind()
-            ))),
+            Some(Node::Number(x)) => Err(self.err_at(
+                table,
+                key,
+                format!(
+                    "`{key}` {} must be a finite number ({unit}), found {x}",
+                    where_(table)
+                ),
+            )),
+            Some(other) => Err(self.err_at(
+                table,
+                key,
+                format!(
+                    "`{key}` {} must be a number ({unit}), found {}",
+                    where_(table),
+                    other.kind()
+                ),
+            )),
         }
     }
 
@@ -541,10 +647,12 @@ impl Walker<'_> {
         what: &str,
     ) -> Result<f64> {
         self.number(table, entries, key, what)?.ok_or_else(|| {
-            self.err(format!(
-                "missing required key `{key}` {} ({what})",
-                where_(table)
-            ))
+            // the line of the table's header, where the key is missing
+            self.err_at(
+                "",
+                table,
+                format!("missing required key `{key}` {} ({what})", where_(table)),
+            )
         })
     }
 
@@ -555,9 +663,13 @@ impl Walker<'_> {
         let rad = self.number("reference", entries, key, "rad")?;
         let deg = self.number("reference", entries, &deg_key, "deg")?;
         match (rad, deg) {
-            (Some(_), Some(_)) => Err(self.err(format!(
-                "both `{key}` and `{deg_key}` are given in [reference]: give the angle once, in rad (`{key}`) or in degrees (`{deg_key}`)"
-            ))),
+            (Some(_), Some(_)) => Err(self.err_at(
+                "reference",
+                &deg_key,
+                format!(
+                    "both `{key}` and `{deg_key}` are given in [reference]: give the angle once, in rad (`{key}`) or in degrees (`{deg_key}`)"
+                ),
+            )),
             (Some(r), None) => Ok(Some((r, key.to_string()))),
             (None, Some(d)) => Ok(Some((d.to_radians(), deg_key))),
             (None, None) => Ok(None),
@@ -566,9 +678,13 @@ impl Walker<'_> {
 
     fn required_angle(&self, entries: &[(String, Node)], key: &str) -> Result<(f64, String)> {
         self.angle(entries, key)?.ok_or_else(|| {
-            self.err(format!(
-                "missing required key `{key}` in [reference] (rad; or `{key}_deg` in degrees)"
-            ))
+            self.err_at(
+                "",
+                "reference",
+                format!(
+                    "missing required key `{key}` in [reference] (rad; or `{key}_deg` in degrees)"
+                ),
+            )
         })
     }
 
@@ -586,10 +702,14 @@ impl Walker<'_> {
         let name = match Self::find(root, "name") {
             Some(Node::Text(s)) => s.clone(),
             Some(other) => {
-                return Err(self.err(format!(
-                    "`name` at the top level must be a string, found {}",
-                    other.kind()
-                )))
+                return Err(self.err_at(
+                    "",
+                    "name",
+                    format!(
+                        "`name` at the top level must be a string, found {}",
+                        other.kind()
+                    ),
+                ))
             }
             None => return Err(self.err("missing required key `name` at the top level".into())),
         };
@@ -668,11 +788,15 @@ impl Walker<'_> {
                     .unwrap_or_else(|| field.to_string())
             };
             match e {
-                Error::InvalidParameter { field, reason } => self.err(format!(
-                    "invalid `{}` in [{}]: {reason}",
-                    key_as_given(&field),
-                    table_of(&field)
-                )),
+                Error::InvalidParameter { field, reason } => {
+                    let key = key_as_given(&field);
+                    let table = table_of(&field);
+                    self.err_at(
+                        table,
+                        &key,
+                        format!("invalid `{key}` in [{table}]: {reason}"),
+                    )
+                }
                 e @ Error::EulerSingularity { .. } => {
                     let k = key_as_given("theta");
                     let shown = if k == "theta" {
@@ -680,7 +804,11 @@ impl Walker<'_> {
                     } else {
                         format!("`{k}` (theta = {theta} rad)")
                     };
-                    self.err(format!("invalid {shown} in [reference]: {e}"))
+                    self.err_at(
+                        "reference",
+                        &k,
+                        format!("invalid {shown} in [reference]: {e}"),
+                    )
                 }
                 other => self.err(other.to_string()),
             }
@@ -810,9 +938,24 @@ pub fn save(ac: &DerivativeAircraft, path: impl AsRef<Path>) -> Result<()> {
         Ok(FileFormat::Json) => to_json_string(ac),
         _ => to_toml_string(ac),
     };
-    std::fs::write(path, text).map_err(|e| Error::File {
-        path: path.display().to_string(),
-        reason: format!("cannot write the file: {e}"),
+    // a temporary file beside the target, renamed over it: a failed or
+    // interrupted write leaves the old file (or none), never half a file
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
+    let written = std::fs::write(&tmp, text).and_then(|_| std::fs::rename(&tmp, path));
+    written.map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        Error::File {
+            path: path.display().to_string(),
+            reason: format!("cannot write the file: {e}"),
+        }
     })
 }
 

@@ -964,8 +964,48 @@ impl<T: ModelChecks> ModelChecks for &T {
     }
 }
 
+/// The lowest airspeed (m/s) at which the build-up's air data are used:
+/// below it, or at `U = W = 0`, [`check_air_data`] refuses the point.
+pub const MIN_AIRSPEED: f64 = 1e-3;
+
+/// Check that the build-up's air data have derivatives at the body velocity
+/// `v = (U, V, W)` (m/s, body axes): `V_a = |v| = sqrt(U^2 + V^2 + W^2)`
+/// and `alpha = atan2(W, U)` have none at `V_a = 0`, nor `alpha` and
+/// `beta = asin(V / V_a)` at `U = W = 0`, and the nondimensional rates
+/// `p b / (2 V_a)` blow up as `V_a -> 0`. [`Error::OutOfRange`] naming the
+/// airspeed (`V_a < MIN_AIRSPEED` or not finite) or alpha (`U = W = 0`);
+/// linearizing or trimming there would put NaN or inf in the matrices.
+pub fn check_air_data(v: &Vector3<f64>) -> Result<()> {
+    let (u, vs, w) = (v[0], v[1], v[2]);
+    let uw2 = u * u + w * w;
+    let va = (uw2 + vs * vs).sqrt();
+    if !(va.is_finite() && va >= MIN_AIRSPEED) {
+        return Err(Error::OutOfRange {
+            field: "airspeed".into(),
+            value: va,
+            reason: format!(
+                "the build-up model needs an airspeed of at least {MIN_AIRSPEED} m/s: at V_a = 0 \
+                 sqrt(U^2 + V^2 + W^2) and atan2(W, U) have no derivative, and the nondimensional \
+                 rates p b / (2 V_a) are unbounded near it"
+            ),
+        });
+    }
+    if !(uw2 > 0.0 && (1.0 / uw2).is_finite()) {
+        return Err(Error::OutOfRange {
+            field: "U^2 + W^2 (alpha)".into(),
+            value: uw2,
+            reason: format!(
+                "U = W = 0 at airspeed {va} m/s (pure sideslip): alpha = atan2(W, U) and \
+                 beta = asin(V / V_a) have no derivative there"
+            ),
+        });
+    }
+    Ok(())
+}
+
 impl ModelChecks for BuildUp {
     fn check_domain(&self, air: &AirData<f64>) -> Result<()> {
+        check_air_data(&air.v)?;
         let st = self.state(air);
         for t in self.all_tables() {
             t.check(&st.values)?;
@@ -1147,33 +1187,124 @@ pub fn load(path: impl AsRef<Path>) -> Result<NonlinearAircraft<BuildUp>> {
 }
 
 /// Parse the text of a build-up aircraft file; `path` names it in errors,
-/// `default_name` is the name when the file has none.
+/// `default_name` is the name when the file has none. Every error is an
+/// [`Error::File`] whose reason names the dotted key (`aero.CL.alpha`) and,
+/// where the key is in the file, its line (`line 31: ...`).
 pub fn parse(text: &str, path: &str, default_name: &str) -> Result<NonlinearAircraft<BuildUp>> {
-    let table: toml::Table = toml::from_str(text).map_err(|e| Error::File {
-        path: path.into(),
-        reason: format!("not valid TOML: {e}"),
-    })?;
-    file::parse_root(Section::new(path, String::new(), table), default_name).map_err(|e| match e {
-        Error::InvalidParameter { field, reason } => Error::File {
+    let table: toml::Table = toml::from_str(text).map_err(|e| {
+        let at = e
+            .span()
+            .map(|s| {
+                let (l, c) = line_col(text, s.start);
+                format!(" at line {l}, column {c}")
+            })
+            .unwrap_or_default();
+        Error::File {
             path: path.into(),
-            reason: format!("`{field}`: {reason}"),
-        },
+            reason: format!("malformed TOML{at}: {}", e.message().trim()),
+        }
+    })?;
+    file::parse_root(
+        Section::new(path, text, Vec::new(), String::new(), table),
+        default_name,
+    )
+    .map_err(|e| match e {
+        Error::InvalidParameter { field, reason } => {
+            let segments = field_segments(&field);
+            let shown = segments_display(&segments);
+            let refs: Vec<&str> = segments.iter().map(|s| s.as_str()).collect();
+            let line = crate::aircraft_file::toml_key_line(text, &refs)
+                .map(|l| format!("line {l}: "))
+                .unwrap_or_default();
+            Error::File {
+                path: path.into(),
+                reason: format!("{line}`{shown}`: {reason}"),
+            }
+        }
         e => e,
     })
 }
 
+/// 1-based line and column of a byte offset of `text`.
+fn line_col(text: &str, offset: usize) -> (usize, usize) {
+    let before = text.get(..offset.min(text.len())).unwrap_or(text);
+    let line = before.matches('\n').count() + 1;
+    let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, col)
+}
+
+/// A key as path segments: `tables[2]` is `tables`, `2`.
+fn split_key(k: &str) -> Vec<String> {
+    if let Some((name, rest)) = k.split_once('[') {
+        if let Some(i) = rest.strip_suffix(']') {
+            if !name.is_empty() && !i.is_empty() && i.bytes().all(|b| b.is_ascii_digit()) {
+                return vec![name.to_string(), i.to_string()];
+            }
+        }
+    }
+    vec![k.to_string()]
+}
+
+/// The dotted form of path segments (`aero.Cm.tables[0].values`).
+fn segments_display(segments: &[String]) -> String {
+    let mut out = String::new();
+    for s in segments {
+        if !out.is_empty() && s.bytes().all(|b| b.is_ascii_digit()) {
+            out.push_str(&format!("[{s}]"));
+        } else {
+            if !out.is_empty() {
+                out.push('.');
+            }
+            out.push_str(s);
+        }
+    }
+    out
+}
+
+/// The file path of a field named by a validation ([`Error::InvalidParameter`]):
+/// `Tmax` is `thrust.Tmax`, `CD0` is `aero.CD.CD0`, `CL` is `aero.CL`,
+/// `dT` is `limits.dT`, a dotted name is split at its dots and indices.
+fn field_segments(field: &str) -> Vec<String> {
+    let top: &[&str] = match field {
+        "Tmax" | "density_exponent" | "direction" | "position" => &["thrust"],
+        "CD0" | "k" => &["aero", "CD"],
+        "CL" | "CD" | "CY" | "Cl" | "Cm" | "Cn" => &["aero"],
+        "dT" | "de" | "da" | "dr" => &["limits"],
+        "S" | "b" | "c" => &["geometry"],
+        "m" | "Jx" | "Jy" | "Jz" | "Jxz" => &["mass"],
+        _ => &[],
+    };
+    let mut out: Vec<String> = top.iter().map(|s| s.to_string()).collect();
+    for part in field.split('.') {
+        out.extend(split_key(part));
+    }
+    out
+}
+
 /// A TOML table being read: keys are taken out as they are used, and any
 /// key left at the end is an unknown key.
-struct Section {
+struct Section<'t> {
     path: String,
+    /// The whole file, for the line numbers of messages.
+    text: &'t str,
+    /// The table's path from the top level, as segments.
+    segments: Vec<String>,
     prefix: String,
     table: toml::Table,
 }
 
-impl Section {
-    fn new(path: &str, prefix: String, table: toml::Table) -> Self {
+impl<'t> Section<'t> {
+    fn new(
+        path: &str,
+        text: &'t str,
+        segments: Vec<String>,
+        prefix: String,
+        table: toml::Table,
+    ) -> Self {
         Self {
             path: path.into(),
+            text,
+            segments,
             prefix,
             table,
         }
@@ -1187,10 +1318,37 @@ impl Section {
         }
     }
 
+    /// The segments of key `k` of this table.
+    fn child(&self, k: &str) -> Vec<String> {
+        let mut s = self.segments.clone();
+        s.extend(split_key(k));
+        s
+    }
+
+    /// The line of key `k` of this table, or of the table itself when `k`
+    /// is not written (a missing key).
+    fn line(&self, k: &str) -> Option<usize> {
+        let of = |segs: &[String]| {
+            let refs: Vec<&str> = segs.iter().map(|s| s.as_str()).collect();
+            crate::aircraft_file::toml_key_line(self.text, &refs)
+        };
+        of(&self.child(k)).or_else(|| {
+            if self.segments.is_empty() {
+                None
+            } else {
+                of(&self.segments)
+            }
+        })
+    }
+
     fn err(&self, k: &str, msg: impl std::fmt::Display) -> Error {
+        let line = self
+            .line(k)
+            .map(|l| format!("line {l}: "))
+            .unwrap_or_default();
         Error::File {
             path: self.path.clone(),
-            reason: format!("`{}`: {msg}", self.key(k)),
+            reason: format!("{line}`{}`: {msg}", self.key(k)),
         }
     }
 
@@ -1219,7 +1377,33 @@ impl Section {
 
     fn req_f64(&mut self, k: &str) -> Result<f64> {
         self.opt_f64(k)?
-            .ok_or_else(|| self.err(k, "missing (required)"))
+            .ok_or_else(|| self.missing(k, "missing (required)"))
+    }
+
+    /// The error of a missing key `k`: when a key of this table is a near
+    /// miss of it, that key (and its line) is named as a likely misspelling.
+    fn missing(&self, k: &str, msg: &str) -> Error {
+        let near = self
+            .table
+            .keys()
+            .find(|g| crate::aircraft_file::suggest(g, [k]).is_some());
+        match near {
+            Some(g) => {
+                let line = self
+                    .line(g)
+                    .map(|l| format!("line {l}: "))
+                    .unwrap_or_default();
+                Error::File {
+                    path: self.path.clone(),
+                    reason: format!(
+                        "{line}`{}`: {msg}; `{}` is given: did you mean `{k}`?",
+                        self.key(k),
+                        self.key(g)
+                    ),
+                }
+            }
+            None => self.err(k, msg),
+        }
     }
 
     fn array_f64(&self, k: &str, v: &toml::Value) -> Result<Vec<f64>> {
@@ -1240,17 +1424,23 @@ impl Section {
         }
     }
 
-    fn opt_section(&mut self, k: &str) -> Result<Option<Section>> {
+    fn opt_section(&mut self, k: &str) -> Result<Option<Section<'t>>> {
         match self.take(k) {
             None => Ok(None),
-            Some(toml::Value::Table(t)) => Ok(Some(Section::new(&self.path, self.key(k), t))),
+            Some(toml::Value::Table(t)) => Ok(Some(Section::new(
+                &self.path,
+                self.text,
+                self.child(k),
+                self.key(k),
+                t,
+            ))),
             Some(v) => Err(self.err(k, format!("expected a table, got {}", v.type_str()))),
         }
     }
 
-    fn req_section(&mut self, k: &str) -> Result<Section> {
+    fn req_section(&mut self, k: &str) -> Result<Section<'t>> {
         self.opt_section(k)?
-            .ok_or_else(|| self.err(k, "missing section (required)"))
+            .ok_or_else(|| self.missing(k, "missing section (required)"))
     }
 
     fn finish(self) -> Result<()> {
@@ -1258,7 +1448,49 @@ impl Section {
         keys.sort();
         match keys.first() {
             None => Ok(()),
-            Some(k) => Err(self.err(k, "unknown key")),
+            Some(k) => Err(self.err(k, self.unknown(k))),
+        }
+    }
+
+    /// "unknown key", with a suggestion for a near miss among the keys this
+    /// table takes.
+    fn unknown(&self, k: &str) -> String {
+        let known: &[&str] = match self.prefix.as_str() {
+            "" => &[
+                "model", "name", "g", "mass", "geometry", "thrust", "aero", "limits",
+            ],
+            "mass" => &["m", "Jx", "Jy", "Jz", "Jxz"],
+            "geometry" => &["S", "b", "c"],
+            "thrust" => &["Tmax", "density_exponent", "direction", "position"],
+            "aero" => &["rotation", "CL", "CD", "CY", "Cl", "Cm", "Cn"],
+            "limits" => &["dT", "de", "da", "dr", "de_deg", "da_deg", "dr_deg"],
+            p if p.contains("tables[") => &[
+                "args",
+                "values",
+                "times",
+                "out_of_range",
+                "alpha",
+                "beta",
+                "ph",
+                "qh",
+                "rh",
+                "adh",
+                "dT",
+                "de",
+                "da",
+                "dr",
+                "alpha_deg",
+                "beta_deg",
+                "de_deg",
+                "da_deg",
+                "dr_deg",
+            ],
+            _ => &[],
+        };
+        match crate::aircraft_file::suggest(k, known.iter().copied()) {
+            Some(s) => format!("unknown key; did you mean `{s}`?"),
+            None if known.is_empty() => "unknown key".to_string(),
+            None => format!("unknown key (expected one of: {})", known.join(", ")),
         }
     }
 }
@@ -1417,8 +1649,20 @@ mod file {
                 (None, None) => return Err(s.err(name, "missing control limits [lower, upper]")),
             };
             let a = s.array_f64(&k, &v)?;
-            if a.len() != 2 || a[0] > a[1] {
-                return Err(s.err(&k, "expected [lower, upper] with lower <= upper"));
+            if a.len() != 2 {
+                return Err(s.err(
+                    &k,
+                    format!("expected [lower, upper], got {} numbers", a.len()),
+                ));
+            }
+            if a[0] > a[1] {
+                return Err(s.err(
+                    &k,
+                    format!(
+                        "expected [lower, upper] with lower <= upper, got min {} > max {}",
+                        a[0], a[1]
+                    ),
+                ));
             }
             lower[i] = a[0] * scale;
             upper[i] = a[1] * scale;
@@ -1497,14 +1741,40 @@ mod file {
                     toml::Value::Table(t) => t,
                     v => return Err(s.err(&key, format!("expected a table, got {}", v.type_str()))),
                 };
-                terms.push(parse_table(Section::new(&s.path, s.key(&key), tab))?);
+                terms.push(parse_table(Section::new(
+                    &s.path,
+                    s.text,
+                    s.child(&key),
+                    s.key(&key),
+                    tab,
+                ))?);
             }
         }
         let mut seen: Vec<(Vec<(Variable, u8)>, String)> = Vec::new();
         let keys: Vec<String> = s.table.keys().cloned().collect();
         for k in keys {
             let v = s.take(&k).unwrap_or(toml::Value::Float(0.0));
-            let (factors, scale) = monomial(&k).map_err(|m| s.err(&k, m))?;
+            let (factors, scale) = monomial(&k).map_err(|m| {
+                let mut names: Vec<String> = vec!["const".into()];
+                for v in Variable::ALL {
+                    names.push(v.name().into());
+                    if v.is_angle() {
+                        names.push(format!("{}_deg", v.name()));
+                    }
+                }
+                if s.prefix.ends_with("CD") {
+                    names.extend(["CD0".to_string(), "k".to_string()]);
+                }
+                let near = if k.contains('*') || k.contains('^') {
+                    None
+                } else {
+                    crate::aircraft_file::suggest(&k, names.iter().map(|n| n.as_str()))
+                };
+                match near {
+                    Some(n) => s.err(&k, format!("{m}; did you mean `{n}`?")),
+                    None => s.err(&k, m),
+                }
+            })?;
             let gain = s.number(&k, &v)? * scale;
             if let Some((_, other)) = seen.iter().find(|(f, _)| *f == factors) {
                 return Err(s.err(&k, format!("the same term as `{other}`")));

@@ -61,6 +61,13 @@ pub enum Error {
         /// The verification report.
         report: String,
     },
+    /// A long computation stopped by an interrupt (SIGINT, Ctrl-C) before
+    /// it finished; what it was writing was removed.
+    #[error("interrupted (SIGINT): {what}")]
+    Interrupted {
+        /// What was stopped and what became of its output.
+        what: String,
+    },
     /// A value outside the range where a model is defined.
     #[error("`{field}` = {value} is out of range: {reason}")]
     OutOfRange {

@@ -154,15 +154,27 @@ fn file_err(path: &str, reason: String) -> Error {
     }
 }
 
-fn parse_entry(path: &str, key: &str, v: &toml::Value, known: &[String]) -> Result<HandEntry> {
+/// `line N: ` for a 1-based line, empty for none.
+fn at_line(line: Option<usize>) -> String {
+    line.map(|l| format!("line {l}: ")).unwrap_or_default()
+}
+
+fn parse_entry(
+    path: &str,
+    key: &str,
+    line: Option<usize>,
+    v: &toml::Value,
+    known: &[String],
+) -> Result<HandEntry> {
+    let at = at_line(line);
     match v {
-        toml::Value::Float(x) => finite_number(path, key, *x),
-        toml::Value::Integer(i) => finite_number(path, key, *i as f64),
+        toml::Value::Float(x) => finite_number(path, &format!("{at}`{key}`"), *x),
+        toml::Value::Integer(i) => finite_number(path, &format!("{at}`{key}`"), *i as f64),
         toml::Value::String(s) => {
             let e = exmex::parse::<f64>(s).map_err(|e| {
                 file_err(
                     path,
-                    format!("`{key}` = \"{s}\": cannot parse the expression: {e}"),
+                    format!("{at}`{key}` = \"{s}\": cannot parse the expression: {e}"),
                 )
             })?;
             for name in e.var_names() {
@@ -176,7 +188,7 @@ fn parse_entry(path: &str, key: &str, v: &toml::Value, known: &[String]) -> Resu
                         .unwrap_or_default();
                     return Err(file_err(
                         path,
-                        format!("`{key}` = \"{s}\": unknown symbol `{name}`{near}"),
+                        format!("{at}`{key}` = \"{s}\": unknown symbol `{name}`{near}"),
                     ));
                 }
             }
@@ -185,7 +197,7 @@ fn parse_entry(path: &str, key: &str, v: &toml::Value, known: &[String]) -> Resu
         other => Err(file_err(
             path,
             format!(
-                "`{key}`: expected a number or an expression string, got {}",
+                "{at}`{key}`: expected a number or an expression string, got {}",
                 other.type_str()
             ),
         )),
@@ -196,22 +208,48 @@ fn finite_number(path: &str, key: &str, x: f64) -> Result<HandEntry> {
     if x.is_finite() {
         Ok(HandEntry::Number(x))
     } else {
-        Err(file_err(path, format!("`{key}`: must be finite, got {x}")))
+        Err(file_err(path, format!("{key}: must be finite, got {x}")))
     }
 }
 
-/// Parse a hand file's text (`path` only names it in messages).
+/// Parse a hand file's text (`path` only names it in messages). Every error
+/// is an [`Error::File`] naming the key (`K`, `K[1][2]`, `form`) and, where
+/// it is written in the file, its line (`line 7: ...`).
 pub fn parse_hand(path: &str, text: &str) -> Result<HandModel> {
-    let doc: toml::Table = text
-        .parse()
-        .map_err(|e: toml::de::Error| file_err(path, format!("malformed TOML: {e}")))?;
-    let form = match doc.get("form").and_then(|v| v.as_str()) {
-        Some("longitudinal") => HandForm::Longitudinal,
-        Some("lateral") => HandForm::Lateral,
+    let doc: toml::Table = text.parse().map_err(|e: toml::de::Error| {
+        let at = e
+            .span()
+            .map(|s| {
+                let before = text.get(..s.start.min(text.len())).unwrap_or(text);
+                let line = before.matches('\n').count() + 1;
+                let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+                format!(" at line {line}, column {col}")
+            })
+            .unwrap_or_default();
+        file_err(path, format!("malformed TOML{at}: {}", e.message().trim()))
+    })?;
+    let line_of = |segments: &[&str]| crate::aircraft_file::toml_key_line(text, segments);
+    let at = |segments: &[&str]| at_line(line_of(segments));
+    let form = match doc.get("form") {
+        Some(toml::Value::String(f)) if f == "longitudinal" => HandForm::Longitudinal,
+        Some(toml::Value::String(f)) if f == "lateral" => HandForm::Lateral,
+        Some(toml::Value::String(other)) => {
+            return Err(file_err(
+                path,
+                format!(
+                    "{}`form` = \"{other}\": expected \"longitudinal\" or \"lateral\"",
+                    at(&["form"])
+                ),
+            ))
+        }
         Some(other) => {
             return Err(file_err(
                 path,
-                format!("`form` = \"{other}\": expected \"longitudinal\" or \"lateral\""),
+                format!(
+                    "{}`form`: expected the string \"longitudinal\" or \"lateral\", got {}",
+                    at(&["form"]),
+                    other.type_str()
+                ),
             ))
         }
         None => {
@@ -248,35 +286,55 @@ pub fn parse_hand(path: &str, text: &str) -> Result<HandModel> {
             let rows = v.as_array().ok_or_else(|| {
                 file_err(
                     path,
-                    format!("`{key}`: expected an array of {r} rows of {c} entries"),
+                    format!(
+                        "{}`{key}`: expected an array of {r} rows of {c} entries, got {}",
+                        at(&[key]),
+                        v.type_str()
+                    ),
                 )
             })?;
             if rows.len() != r {
                 return Err(file_err(
                     path,
                     format!(
-                        "`{key}`: expected {r} rows for the {form:?} form, got {}",
+                        "{}`{key}`: wrong size: expected {r} rows for the {form:?} form ({r}x{c}), got {}",
+                        at(&[key]),
                         rows.len()
                     ),
                 ));
             }
             let s = slot(&mut mats, key);
             for (i, row) in rows.iter().enumerate() {
+                let si = i.to_string();
                 let row = row.as_array().ok_or_else(|| {
                     file_err(
                         path,
-                        format!("`{key}` row {i}: expected an array of {c} entries"),
+                        format!(
+                            "{}`{key}` row {i}: expected an array of {c} entries, got {}",
+                            at(&[key, &si]),
+                            row.type_str()
+                        ),
                     )
                 })?;
                 if row.len() != c {
                     return Err(file_err(
                         path,
-                        format!("`{key}` row {i}: expected {c} entries, got {}", row.len()),
+                        format!(
+                            "{}`{key}` row {i}: wrong size: expected {c} entries for the {form:?} form ({r}x{c}), got {}",
+                            at(&[key, &si]),
+                            row.len()
+                        ),
                     ));
                 }
                 for (j, e) in row.iter().enumerate() {
-                    mats[s].1[i][j] =
-                        Some(parse_entry(path, &format!("{key}[{i}][{j}]"), e, &known)?);
+                    let sj = j.to_string();
+                    mats[s].1[i][j] = Some(parse_entry(
+                        path,
+                        &format!("{key}[{i}][{j}]"),
+                        line_of(&[key, &si, &sj]),
+                        e,
+                        &known,
+                    )?);
                 }
             }
         }
@@ -301,17 +359,26 @@ pub fn parse_hand(path: &str, text: &str) -> Result<HandModel> {
                 if i >= r || j >= c {
                     return Err(file_err(
                         path,
-                        format!("`{key}`: index out of range for a {r}x{c} matrix"),
+                        format!(
+                            "{}`{key}`: index out of range for a {r}x{c} matrix of the {form:?} form",
+                            at(&[key])
+                        ),
                     ));
                 }
                 let s = slot(&mut mats, &name);
-                mats[s].1[i][j] = Some(parse_entry(path, key, v, &known)?);
+                mats[s].1[i][j] = Some(parse_entry(path, key, line_of(&[key]), v, &known)?);
             }
             _ => {
+                let near = crate::aircraft_file::suggest(key, ["form", "M", "K", "U", "A", "B"])
+                    .map(|s| format!("; did you mean `{s}`?"))
+                    .unwrap_or_default();
                 return Err(file_err(
                     path,
-                    format!("unknown key `{key}` (expected form, M, K, U, A, B or an entry such as \"K[0][2]\")"),
-                ))
+                    format!(
+                        "{}unknown key `{key}` (expected form, M, K, U, A, B or an entry such as \"K[0][2]\"){near}",
+                        at(&[key])
+                    ),
+                ));
             }
         }
     }
@@ -324,9 +391,12 @@ pub fn parse_hand(path: &str, text: &str) -> Result<HandModel> {
         for (i, row) in rows.into_iter().enumerate() {
             let mut r = Vec::new();
             for (j, e) in row.into_iter().enumerate() {
-                r.push(
-                    e.ok_or_else(|| file_err(path, format!("missing entry `{name}[{i}][{j}]`")))?,
-                );
+                r.push(e.ok_or_else(|| {
+                    file_err(
+                        path,
+                        format!("missing entry `{name}[{i}][{j}]` (give the whole matrix `{name}` or every entry)"),
+                    )
+                })?);
             }
             full.push(r);
         }

@@ -24,29 +24,29 @@ use std::path::{Path, PathBuf};
 #[derive(Debug, Args, Clone)]
 pub struct FlightArgs {
     /// Airspeed (m/s); required for a nonlinear aircraft.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub speed: Option<f64>,
     /// Altitude (m), 0 to 20000 (ISA).
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub altitude: f64,
     /// Flight-path angle (rad), positive climbing.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub gamma: Option<f64>,
     /// Coordinated level turn at this turn rate psi' (rad/s).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub turn_rate: Option<f64>,
     /// Coordinated level turn at this bank angle (rad).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub bank: Option<f64>,
     /// Coordinated level turn at this load factor.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub load_factor: Option<f64>,
     /// Pull-up (n > 1) or push-over (n < 1) at this load factor: a
     /// frozen-time reference with q0 != 0.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub pull_up: Option<f64>,
     /// Steady-heading sideslip at this beta (rad).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub sideslip: Option<f64>,
     /// In a turn, coordinate by zero sideslip instead of zero lateral force.
     #[arg(long)]
@@ -110,7 +110,40 @@ impl FlightArgs {
         if self.zero_sideslip {
             c = c.with_zero_sideslip();
         }
-        c.validate()?;
+        c.validate().map_err(|e| match e {
+            // name the option, not the field of the condition
+            Error::OutOfRange {
+                field,
+                value,
+                reason,
+            } => {
+                let option = match field.as_str() {
+                    "airspeed" => "--speed",
+                    "altitude" => "--altitude",
+                    "gamma" => "--gamma",
+                    "turn_rate" => "--turn-rate",
+                    "bank" => "--bank",
+                    "beta" => "--sideslip",
+                    "load_factor" if self.pull_up.is_some() => "--pull-up",
+                    "load_factor" => "--load-factor",
+                    _ => "",
+                };
+                if option.is_empty() {
+                    Error::OutOfRange {
+                        field,
+                        value,
+                        reason,
+                    }
+                } else {
+                    Error::OutOfRange {
+                        field: format!("{option} ({field})"),
+                        value,
+                        reason,
+                    }
+                }
+            }
+            e => e,
+        })?;
         Ok(c)
     }
 }
@@ -393,10 +426,10 @@ pub struct SweepArgs {
     /// Nonlinear aircraft file (e.g. aircraft/trainer.toml).
     pub file: PathBuf,
     /// Airspeeds `start:stop:count` (m/s), both ends included.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub speed: String,
     /// Altitudes `start:stop:count` (m).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub altitude: String,
     /// Output file (.csv or .json, JSON Lines); standard output when omitted.
     /// Written to a temporary file and renamed, so an interrupted sweep
@@ -408,18 +441,122 @@ pub struct SweepArgs {
     pub cold: bool,
 }
 
+/// The SIGINT (Ctrl-C) handling of a sweep that writes a file: a first
+/// interrupt during the sweep makes it stop at the next finished chunk of
+/// rows and remove its temporary file ([`Error::Interrupted`]); a second
+/// one, or one outside a sweep, removes the temporary file at once and
+/// exits with status 130.
+mod interrupt {
+    use std::path::PathBuf;
+    use std::sync::atomic::{AtomicBool, Ordering};
+    use std::sync::{Mutex, OnceLock};
+
+    /// An interrupt arrived during the current sweep.
+    static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+    /// A sweep is writing its temporary file.
+    static ACTIVE: AtomicBool = AtomicBool::new(false);
+    /// The temporary file being written.
+    static TEMP: Mutex<Option<PathBuf>> = Mutex::new(None);
+    /// Whether the handler could be installed (once per process).
+    static INSTALLED: OnceLock<bool> = OnceLock::new();
+
+    fn remove_temp() {
+        if let Ok(mut t) = TEMP.lock() {
+            if let Some(p) = t.take() {
+                let _ = std::fs::remove_file(p);
+            }
+        }
+    }
+
+    /// Install the handler (once) and mark a sweep writing `tmp` as
+    /// running. A handler that cannot be installed (another one is) leaves
+    /// SIGINT as it was.
+    pub(super) fn begin(tmp: PathBuf) {
+        INSTALLED.get_or_init(|| {
+            ctrlc::set_handler(|| {
+                if ACTIVE.load(Ordering::SeqCst) && !INTERRUPTED.swap(true, Ordering::SeqCst) {
+                    return; // the sweep stops and cleans up itself
+                }
+                remove_temp();
+                eprintln!("flightlin: interrupted (SIGINT)");
+                std::process::exit(130);
+            })
+            .is_ok()
+        });
+        if let Ok(mut t) = TEMP.lock() {
+            *t = Some(tmp);
+        }
+        INTERRUPTED.store(false, Ordering::SeqCst);
+        ACTIVE.store(true, Ordering::SeqCst);
+    }
+
+    /// Whether an interrupt asked the sweep to stop.
+    pub(super) fn requested() -> bool {
+        INTERRUPTED.load(Ordering::SeqCst)
+    }
+
+    /// The sweep is over (its temporary file renamed or removed).
+    pub(super) fn end() {
+        ACTIVE.store(false, Ordering::SeqCst);
+        if let Ok(mut t) = TEMP.lock() {
+            *t = None;
+        }
+    }
+}
+
 /// Run a sweep, streaming rows to the output. Returns the text for stdout
 /// (the data when no `--out`, else a summary line).
+///
+/// With `--out`, the rows go to a temporary file beside the output
+/// (`.NAME.tmp-PID`), renamed to the output at the end; on any error, and
+/// on SIGINT (Ctrl-C), the temporary file is removed and the output is not
+/// written ([`Error::Interrupted`] for an interrupt).
 pub fn sweep_cmd(a: &SweepArgs) -> Result<String> {
+    let json = match &a.out {
+        None => false,
+        Some(p) => match p
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(|e| e.to_ascii_lowercase())
+            .as_deref()
+        {
+            Some("csv") => false,
+            Some("json") | Some("jsonl") => true,
+            other => return Err(Error::InvalidParameter {
+                field: "--out".into(),
+                reason: format!(
+                    "unknown output format {} of {}: use .csv (CSV) or .json, .jsonl (JSON Lines)",
+                    other.map_or("(no extension)".to_string(), |e| format!("`.{e}`")),
+                    p.display()
+                ),
+            }),
+        },
+    };
     let ac = load_nonlinear(&a.file)?;
     let speeds = Range::parse("--speed", &a.speed)?;
     let alts = Range::parse("--altitude", &a.altitude)?;
-    let json = a
-        .out
-        .as_ref()
-        .and_then(|p| p.extension())
-        .map(|e| e.eq_ignore_ascii_case("json") || e.eq_ignore_ascii_case("jsonl"))
-        .unwrap_or(false);
+    if !(speeds.start > 0.0) {
+        return Err(Error::InvalidParameter {
+            field: "--speed".into(),
+            reason: format!(
+                "airspeeds must be positive (m/s), the range `{}` starts at {}",
+                a.speed, speeds.start
+            ),
+        });
+    }
+    for (end, h) in [("starts", alts.start), ("ends", alts.stop)] {
+        if crate::atmosphere::check_altitude(h).is_err() {
+            return Err(Error::InvalidParameter {
+                field: "--altitude".into(),
+                reason: format!(
+                    "the range `{}` {end} at {h} m, outside the atmosphere table ({} to {} m, ISA)",
+                    a.altitude,
+                    crate::atmosphere::MIN_ALTITUDE,
+                    crate::atmosphere::MAX_ALTITUDE
+                ),
+            });
+        }
+    }
     let total = (speeds.count * alts.count) as u64;
     let bar = if std::io::IsTerminal::is_terminal(&std::io::stderr()) {
         let b = indicatif::ProgressBar::new(total);
@@ -476,12 +613,26 @@ pub fn sweep_cmd(a: &SweepArgs) -> Result<String> {
                 reason: format!("cannot write: {e}"),
             };
             let file = std::fs::File::create(&tmp).map_err(|e| io_err(e, &tmp))?;
+            interrupt::begin(tmp.clone());
             let mut w = std::io::BufWriter::new(file);
+            let mut done: u64 = 0;
+            let stopped = |done: u64| {
+                Error::Interrupted {
+                what: format!(
+                    "the sweep stopped after {done} of {total} points; {} was not written (temporary file removed)",
+                    path.display()
+                ),
+            }
+            };
             let result = (|| -> Result<usize> {
                 if !json {
                     writeln!(w, "{}", csv_header()).map_err(|e| io_err(e, &tmp))?;
                 }
                 let trimmed = sweep(&ac, &speeds, &alts, !a.cold, 4 * threads, |rows| {
+                    if interrupt::requested() {
+                        return Err(stopped(done));
+                    }
+                    done += rows.len() as u64;
                     for p in rows {
                         w.write_all(line(p).as_bytes())
                             .map_err(|e| io_err(e, &tmp))?;
@@ -492,15 +643,19 @@ pub fn sweep_cmd(a: &SweepArgs) -> Result<String> {
                     Ok(())
                 })?;
                 w.flush().map_err(|e| io_err(e, &tmp))?;
+                if interrupt::requested() {
+                    return Err(stopped(done));
+                }
                 Ok(trimmed)
             })();
             drop(w);
+            let result = result.and_then(|trimmed| {
+                std::fs::rename(&tmp, path).map_err(|e| io_err(e, path))?;
+                Ok(trimmed)
+            });
+            interrupt::end();
             match result {
                 Ok(trimmed) => {
-                    std::fs::rename(&tmp, path).map_err(|e| {
-                        let _ = std::fs::remove_file(&tmp);
-                        io_err(e, path)
-                    })?;
                     if let Some(b) = bar {
                         b.finish_and_clear();
                     }
