@@ -131,3 +131,22 @@ fn sensitivities_list_the_largest_per_mode() {
         "{out}"
     );
 }
+
+#[test]
+fn sensitivities_list_cg_shifts_per_metre() {
+    let (code, out, _) = run(&["sensitivities", "--top", "86"]);
+    assert_eq!(code, 0);
+    assert!(out.contains("per metre for the CG shifts"), "{out}");
+    for name in ["dx_cg", "dy_cg", "dz_cg"] {
+        let line = out
+            .lines()
+            .find(|l| l.trim_start().starts_with(name))
+            .unwrap_or_else(|| panic!("{name} missing:\n{out}"));
+        let unit = line.split_whitespace().nth(1).unwrap();
+        assert_eq!(unit, "m", "{line}");
+    }
+    // the CG shift is the short period's strongest lever per chord of shift
+    let sp = out.split("\nshort period").nth(1).unwrap();
+    let first = sp.lines().nth(2).unwrap();
+    assert!(first.trim_start().starts_with("dx_cg"), "{first}");
+}

@@ -6,15 +6,20 @@ mod common;
 use common::{aircraft_with, derivative_table, symmetric_reference};
 use flightlin::chapter::{project_lateral, project_longitudinal, ChapterScaling};
 use flightlin::equations::residual;
+use flightlin::linearize::Linearization;
 use flightlin::linearize::{jacobians, linearize_aircraft, reference_xdot};
 use flightlin::modes::{lateral_modes, longitudinal_modes, Mode};
 use flightlin::sensitivity::*;
 use flightlin::stability_derivatives::DerivativeAircraft;
-use nalgebra::SVector;
+use nalgebra::{SVector, Vector3};
 use proptest::prelude::*;
 
-fn perturbed(ac: &DerivativeAircraft, p: Parameter, h: f64) -> DerivativeAircraft {
+/// The aircraft with the parameter `p` changed by `h`, and the CG shift (m)
+/// at which it is to be linearized (a CG shift is not a field of the
+/// aircraft).
+fn perturbed(ac: &DerivativeAircraft, p: Parameter, h: f64) -> (DerivativeAircraft, Vector3<f64>) {
     let mut a = ac.clone();
+    let mut shift = Vector3::zeros();
     match p {
         Parameter::Derivative(i, j) => a.derivatives.values[(i, j)] += h,
         Parameter::Mass => a.mass.m += h,
@@ -22,18 +27,36 @@ fn perturbed(ac: &DerivativeAircraft, p: Parameter, h: f64) -> DerivativeAircraf
         Parameter::Jy => a.mass.jy += h,
         Parameter::Jz => a.mass.jz += h,
         Parameter::Jxz => a.mass.jxz += h,
+        Parameter::CgX => shift[0] = h,
+        Parameter::CgY => shift[1] = h,
+        Parameter::CgZ => shift[2] = h,
     }
-    a
+    (a, shift)
+}
+
+fn modes_of(ac: &DerivativeAircraft, lin: &Linearization<9, 4>) -> (Vec<Mode>, Vec<Mode>) {
+    let s = ChapterScaling::of(ac);
+    (
+        longitudinal_modes(&project_longitudinal(lin, &s).unwrap()),
+        lateral_modes(&project_lateral(lin, &s).unwrap()),
+    )
 }
 
 fn modes(ac: &DerivativeAircraft) -> (Vec<Mode>, Vec<Mode>) {
     let lin =
         linearize_aircraft(&ac.rigid_aircraft(), &ac.reference.x0(), &SVector::zeros()).unwrap();
-    let s = ChapterScaling::of(ac);
-    (
-        longitudinal_modes(&project_longitudinal(&lin, &s).unwrap()),
-        lateral_modes(&project_lateral(&lin, &s).unwrap()),
-    )
+    modes_of(ac, &lin)
+}
+
+/// The modes of the aircraft with `p` changed by `h` (for a CG shift, of
+/// [`CgShifted`]).
+fn modes_perturbed(ac: &DerivativeAircraft, p: Parameter, h: f64) -> (Vec<Mode>, Vec<Mode>) {
+    let (a, shift) = perturbed(ac, p, h);
+    if shift == Vector3::zeros() {
+        modes(&a)
+    } else {
+        modes_of(&a, &linearize_cg_shifted(&a, &shift).unwrap())
+    }
 }
 
 #[test]
@@ -60,20 +83,26 @@ fn second_derivatives_match_finite_differences_of_the_jacobians() {
         Parameter::Jxz,
         Parameter::Derivative(2, 8),
         Parameter::Derivative(4, 4),
+        Parameter::CgX,
+        Parameter::CgY,
+        Parameter::CgZ,
     ] {
         let (dm, dk) = mass_stiffness_derivatives(&ac, p).unwrap();
         let h = 1e-6 * p.value(&ac).abs().max(1.0);
-        let jac = |a: &DerivativeAircraft| {
+        let jac = |(a, shift): (DerivativeAircraft, Vector3<f64>)| {
             let x0 = a.reference.x0();
             jacobians(
-                &a.rigid_aircraft(),
+                &CgShifted {
+                    aircraft: &a,
+                    shift,
+                },
                 &reference_xdot(&x0).unwrap(),
                 &x0,
                 &SVector::zeros(),
             )
         };
-        let (mp, kp, _) = jac(&perturbed(&ac, p, h));
-        let (mm, km, _) = jac(&perturbed(&ac, p, -h));
+        let (mp, kp, _) = jac(perturbed(&ac, p, h));
+        let (mm, km, _) = jac(perturbed(&ac, p, -h));
         let fdm = (mp - mm) / (2.0 * h);
         let fdk = (kp - km) / (2.0 * h);
         assert!(
@@ -93,8 +122,8 @@ fn check_against_fd(ac: &DerivativeAircraft) -> Result<(), TestCaseError> {
     let (lon, lat) = mode_sensitivities(ac).unwrap();
     for (k, p) in Parameter::all().into_iter().enumerate() {
         let h = 1e-5 * p.value(ac).abs().max(1.0);
-        let (lp, tp) = modes(&perturbed(ac, p, h));
-        let (lm, tm) = modes(&perturbed(ac, p, -h));
+        let (lp, tp) = modes_perturbed(ac, p, h);
+        let (lm, tm) = modes_perturbed(ac, p, -h);
         for (sens, plus, minus) in [(&lon, &lp, &lm), (&lat, &tp, &tm)] {
             for ms in sens.iter() {
                 let name = &ms.mode.name;
@@ -148,7 +177,7 @@ fn navion_like_sensitivities_match_finite_differences() {
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(16))]
-    /// Random aircraft: fewer cases, each checks 83 parameters x 9 modes by
+    /// Random aircraft: fewer cases, each checks 86 parameters x 9 modes by
     /// finite differences (about 1,500 re-linearizations).
     #[test]
     fn random_sensitivities_match_finite_differences(

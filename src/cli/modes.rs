@@ -189,14 +189,20 @@ pub fn parse_category(s: &str) -> Result<Category> {
     })
 }
 
-/// The ten largest sensitivities of each mode, as text.
+/// The `n` largest sensitivities of each mode, as text: parameter, its unit
+/// and value, `d lambda / dp` (1/s per unit of the parameter), `d wn / dp`,
+/// `d zeta / dp`. The CG shifts `dx_cg`, `dy_cg`, `dz_cg` (m, body axes,
+/// derivatives about the fixed point they were given at) are candidates
+/// like the others, ranked by the change per chord (span for `dy`) of shift.
 pub fn sensitivities_text(ac: &DerivativeAircraft, n: usize) -> Result<String> {
     let (lon, lat) = crate::sensitivity::mode_sensitivities(ac)?;
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "Aircraft: {}\nEigenvalue sensitivities by hyper-dual numbers (exact); ranked by |p d(lambda)/dp|, the change per 100 % change of the parameter.",
-        ac.name
+        "Aircraft: {}\nEigenvalue sensitivities by hyper-dual numbers (exact); ranked by |p d(lambda)/dp|, the change per 100 % change of the parameter\n\
+         (for the CG shifts dx_cg, dy_cg, dz_cg, body axes from the point the derivatives are given at: the change per shift of one chord c = {} m, one span b = {} m for dy_cg).\n\
+         Derivatives are per unit of the parameter (per metre for the CG shifts); lambda in 1/s, wn in rad/s.",
+        ac.name, ac.geometry.c, ac.geometry.b
     );
     for ms in lon.iter().chain(lat.iter()) {
         let m = &ms.mode;
@@ -207,14 +213,14 @@ pub fn sensitivities_text(ac: &DerivativeAircraft, n: usize) -> Result<String> {
         );
         let _ = writeln!(
             s,
-            "  {:<14} {:>12} {:>14} {:>14} {:>12} {:>12}",
-            "parameter", "value", "dRe/dp", "dIm/dp", "dwn/dp", "dzeta/dp"
+            "  {:<14} {:<7} {:>12} {:>14} {:>14} {:>12} {:>12}",
+            "parameter", "unit", "value", "dRe/dp", "dIm/dp", "dwn/dp", "dzeta/dp"
         );
         for x in ms.largest(n) {
             let _ = writeln!(
                 s,
-                "  {:<14} {:>12.5e} {:>14.6e} {:>14.6e} {:>12.4e} {:>12.4e}",
-                x.parameter, x.value, x.d_eigenvalue.0, x.d_eigenvalue.1, x.d_wn, x.d_zeta
+                "  {:<14} {:<7} {:>12.5e} {:>14.6e} {:>14.6e} {:>12.4e} {:>12.4e}",
+                x.parameter, x.unit, x.value, x.d_eigenvalue.0, x.d_eigenvalue.1, x.d_wn, x.d_zeta
             );
         }
     }
