@@ -957,6 +957,9 @@ fn hand_matrix_files() {
 // ---------------------------------------------------------------------------
 // Command-line values.
 
+/// A library call that must fail.
+type LibCheck = fn() -> flightlin::Result<()>;
+
 /// A bad command line: the arguments (`{trainer}`, `{navion}` and `{dir}`
 /// are replaced by the shipped files and the case's directory), the words
 /// stderr must hold, and the library check (its typed error variant).
@@ -967,7 +970,7 @@ struct ArgCase {
     /// The library call behind the option and the variant it must return;
     /// `None` for what only clap checks (then `flightlin::cli::run` must
     /// return status 2 in-process).
-    lib: Option<(fn() -> flightlin::Result<()>, &'static str)>,
+    lib: Option<(LibCheck, &'static str)>,
 }
 
 fn manifest(rel: &str) -> String {

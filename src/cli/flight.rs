@@ -522,20 +522,22 @@ pub fn sweep_cmd(a: &SweepArgs) -> Result<String> {
         {
             Some("csv") => false,
             Some("json") | Some("jsonl") => true,
-            other => return Err(Error::InvalidParameter {
-                field: "--out".into(),
-                reason: format!(
+            other => {
+                return Err(Error::InvalidParameter {
+                    field: "--out".into(),
+                    reason: format!(
                     "unknown output format {} of {}: use .csv (CSV) or .json, .jsonl (JSON Lines)",
                     other.map_or("(no extension)".to_string(), |e| format!("`.{e}`")),
                     p.display()
                 ),
-            }),
+                })
+            }
         },
     };
     let ac = load_nonlinear(&a.file)?;
     let speeds = Range::parse("--speed", &a.speed)?;
     let alts = Range::parse("--altitude", &a.altitude)?;
-    if !(speeds.start > 0.0) {
+    if speeds.start <= 0.0 {
         return Err(Error::InvalidParameter {
             field: "--speed".into(),
             reason: format!(
