@@ -13,6 +13,11 @@
 //! `phugoid (aperiodic)`, `short period (aperiodic)`, `dutch roll
 //! (aperiodic)`, and `roll-spiral oscillation` (the lateral phugoid, when roll
 //! and spiral couple into a complex pair).
+//!
+//! The 12-state model with position ([`crate::position`]) has the same
+//! modes and four more roots: `height` (the slow real root carried by the
+//! altitude, from the density gradient), and the neutral `heading`, `north
+//! position` and `east position` ([`twelve_state_modes`]).
 
 use crate::eigen::eigenvalues;
 use crate::linearize::Linearization;
@@ -139,11 +144,11 @@ fn make_mode(name: &str, r: &Root, names: &[&'static str], on: usize) -> Mode {
     }
 }
 
-/// The modes of the longitudinal model in the chapter's variables `(u,
-/// alpha, q, theta)` (2.99a): phugoid and short period (or their aperiodic
-/// forms). Shapes normalized on `theta`.
-pub fn longitudinal_modes(lon: &Linearization<4, 2>) -> Vec<Mode> {
-    let rs = roots(&lon.a);
+/// Names of the longitudinal roots (eigenvectors in the chapter's `(u,
+/// alpha, q, theta)`, a pair once): the roots worth two eigenvalues with the
+/// highest speed content `|u| / (|u| + |alpha|)` are the phugoid, the rest
+/// the short period; `(aperiodic)` for real roots. Indices into `rs`.
+fn longitudinal_names(rs: &[&Root]) -> Vec<(usize, String)> {
     let speed = |r: &Root| {
         let (u, a) = (r.v[0].norm(), r.v[1].norm());
         if u + a > 0.0 {
@@ -152,15 +157,14 @@ pub fn longitudinal_modes(lon: &Linearization<4, 2>) -> Vec<Mode> {
             0.0
         }
     };
-    let names = &LON_NAMES;
-    // group into "units": a complex pair is one unit, a real root one unit
-    let mut ranked: Vec<&Root> = rs.iter().collect();
-    ranked.sort_by(|x, y| speed(y).total_cmp(&speed(x)));
+    let mut ranked: Vec<usize> = (0..rs.len()).collect();
+    ranked.sort_by(|&x, &y| speed(rs[y]).total_cmp(&speed(rs[x])));
     let mut out = Vec::new();
     // the phugoid takes the highest-speed-content roots worth two
     // eigenvalues; the rest is the short period
     let mut taken = 0;
-    for r in ranked {
+    for i in ranked {
+        let r = rs[i];
         let count = if r.im > 0.0 { 2 } else { 1 };
         let phugoid = if r.im > 0.0 { taken == 0 } else { taken < 2 };
         let base = if phugoid { "phugoid" } else { "short period" };
@@ -169,9 +173,22 @@ pub fn longitudinal_modes(lon: &Linearization<4, 2>) -> Vec<Mode> {
         } else {
             format!("{base} (aperiodic)")
         };
-        out.push(make_mode(&name, r, names, 3));
+        out.push((i, name));
         taken += count;
     }
+    out
+}
+
+/// The modes of the longitudinal model in the chapter's variables `(u,
+/// alpha, q, theta)` (2.99a): phugoid and short period (or their aperiodic
+/// forms). Shapes normalized on `theta`.
+pub fn longitudinal_modes(lon: &Linearization<4, 2>) -> Vec<Mode> {
+    let rs = roots(&lon.a);
+    let refs: Vec<&Root> = rs.iter().collect();
+    let mut out: Vec<Mode> = longitudinal_names(&refs)
+        .into_iter()
+        .map(|(i, name)| make_mode(&name, &rs[i], &LON_NAMES, 3))
+        .collect();
     out.sort_by(|a, b| b.wn.total_cmp(&a.wn));
     out
 }
@@ -179,13 +196,14 @@ pub fn longitudinal_modes(lon: &Linearization<4, 2>) -> Vec<Mode> {
 const LON_NAMES: [&str; 4] = ["u", "alpha", "q", "theta"];
 const LAT_NAMES: [&str; 5] = ["beta", "p", "r", "phi", "psi"];
 
-/// The modes of the lateral-directional model in the chapter's variables
-/// `(beta, p, r, phi, psi)` (2.106a): heading, roll, spiral, Dutch roll (or
-/// a roll-spiral oscillation, or an aperiodic Dutch roll). Shapes normalized
-/// on `phi` (on `psi` for the heading mode).
-pub fn lateral_modes(lat: &Linearization<5, 2>) -> Vec<Mode> {
-    let rs = roots(&lat.a);
-    let names = &LAT_NAMES;
+/// Names of the lateral roots (eigenvectors in the chapter's `(beta, p, r,
+/// phi, psi)`, a pair once), in output order: the heading is the real root
+/// with the largest `psi` share, the Dutch roll the pair with the larger
+/// sideslip share `|beta| / (|beta| + |phi|)`, roll the faster and spiral
+/// the slower of two remaining real roots; otherwise `roll-spiral
+/// oscillation`, `dutch roll (aperiodic)`, `lateral oscillation`, `lateral
+/// (real)`. Indices into `rs`.
+fn lateral_names(rs: &[&Root]) -> Vec<(usize, String)> {
     let psi_share = |r: &Root| {
         let tot: f64 = r.v.iter().map(|c| c.norm()).sum();
         if tot > 0.0 {
@@ -203,75 +221,300 @@ pub fn lateral_modes(lat: &Linearization<5, 2>) -> Vec<Mode> {
         }
     };
     // heading: the real root with the largest psi share
-    let heading = rs
-        .iter()
-        .enumerate()
-        .filter(|(_, r)| r.im == 0.0)
-        .max_by(|a, b| psi_share(a.1).total_cmp(&psi_share(b.1)))
-        .map(|x| x.0);
-    let mut out = Vec::new();
-    let mut rest: Vec<&Root> = Vec::new();
-    for (i, r) in rs.iter().enumerate() {
-        if Some(i) == heading {
-            out.push(make_mode("heading", r, names, 4));
-        } else {
-            rest.push(r);
-        }
+    let heading = (0..rs.len())
+        .filter(|&i| rs[i].im == 0.0)
+        .max_by(|&a, &b| psi_share(rs[a]).total_cmp(&psi_share(rs[b])));
+    let mut out: Vec<(usize, String)> = Vec::new();
+    if let Some(h) = heading {
+        out.push((h, "heading".into()));
     }
-    let pairs: Vec<&Root> = rest.iter().copied().filter(|r| r.im > 0.0).collect();
-    let reals: Vec<&Root> = rest.iter().copied().filter(|r| r.im == 0.0).collect();
+    let rest: Vec<usize> = (0..rs.len()).filter(|&i| Some(i) != heading).collect();
+    let pairs: Vec<usize> = rest.iter().copied().filter(|&i| rs[i].im > 0.0).collect();
+    let reals: Vec<usize> = rest.iter().copied().filter(|&i| rs[i].im == 0.0).collect();
     match (pairs.len(), reals.len()) {
         (1, 2) => {
-            out.push(make_mode("dutch roll", pairs[0], names, 3));
-            let (fast, slow) = if reals[0].re.abs() >= reals[1].re.abs() {
+            out.push((pairs[0], "dutch roll".into()));
+            let (fast, slow) = if rs[reals[0]].re.abs() >= rs[reals[1]].re.abs() {
                 (reals[0], reals[1])
             } else {
                 (reals[1], reals[0])
             };
-            out.push(make_mode("roll", fast, names, 3));
-            out.push(make_mode("spiral", slow, names, 3));
+            out.push((fast, "roll".into()));
+            out.push((slow, "spiral".into()));
         }
         (2, 0) => {
-            let (dr, rs) = if beta_share(pairs[0]) >= beta_share(pairs[1]) {
+            let (dr, rso) = if beta_share(rs[pairs[0]]) >= beta_share(rs[pairs[1]]) {
                 (pairs[0], pairs[1])
             } else {
                 (pairs[1], pairs[0])
             };
-            out.push(make_mode("dutch roll", dr, names, 3));
-            out.push(make_mode("roll-spiral oscillation", rs, names, 3));
+            out.push((dr, "dutch roll".into()));
+            out.push((rso, "roll-spiral oscillation".into()));
         }
         _ => {
             // all real (or an odd pattern): the two roots with the largest
             // sideslip content are an aperiodic Dutch roll
-            let mut rr: Vec<&Root> = rest.clone();
-            rr.sort_by(|a, b| beta_share(b).total_cmp(&beta_share(a)));
-            for (k, r) in rr.iter().enumerate() {
-                let name = if r.im > 0.0 {
+            let mut rr = rest.clone();
+            rr.sort_by(|&a, &b| beta_share(rs[b]).total_cmp(&beta_share(rs[a])));
+            let start = out.len();
+            for (k, &i) in rr.iter().enumerate() {
+                let name = if rs[i].im > 0.0 {
                     "lateral oscillation".to_string()
                 } else if k < 2 && rr.len() == 4 {
                     "dutch roll (aperiodic)".to_string()
                 } else {
                     "lateral (real)".to_string()
                 };
-                out.push(make_mode(&name, r, names, 3));
+                out.push((i, name));
             }
             // the two non-Dutch-roll reals: roll is the faster
-            let idx: Vec<usize> = (0..out.len())
-                .filter(|&i| out[i].name == "lateral (real)")
+            let idx: Vec<usize> = (start..out.len())
+                .filter(|&k| out[k].1 == "lateral (real)")
                 .collect();
             if idx.len() == 2 {
                 let (a, b) = (idx[0], idx[1]);
-                let (fast, slow) = if out[a].eigenvalue.0.abs() >= out[b].eigenvalue.0.abs() {
+                let (fast, slow) = if rs[out[a].0].re.abs() >= rs[out[b].0].re.abs() {
                     (a, b)
                 } else {
                     (b, a)
                 };
-                out[fast].name = "roll".into();
-                out[slow].name = "spiral".into();
+                out[fast].1 = "roll".into();
+                out[slow].1 = "spiral".into();
             }
         }
     }
     out
+}
+
+/// The modes of the lateral-directional model in the chapter's variables
+/// `(beta, p, r, phi, psi)` (2.106a): heading, roll, spiral, Dutch roll (or
+/// a roll-spiral oscillation, or an aperiodic Dutch roll). Shapes normalized
+/// on `phi` (on `psi` for the heading mode).
+pub fn lateral_modes(lat: &Linearization<5, 2>) -> Vec<Mode> {
+    let rs = roots(&lat.a);
+    let refs: Vec<&Root> = rs.iter().collect();
+    lateral_names(&refs)
+        .into_iter()
+        .map(|(i, name)| {
+            let on = if name == "heading" { 4 } else { 3 };
+            make_mode(&name, &rs[i], &LAT_NAMES, on)
+        })
+        .collect()
+}
+
+/// The modes of the 12-state model ([`crate::position`]), in three groups.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TwelveStateModes {
+    /// Short period, phugoid (or their aperiodic forms), sorted by
+    /// decreasing natural frequency, then `height`.
+    pub longitudinal: Vec<Mode>,
+    /// `heading`, then the Dutch roll, roll and spiral (or the other
+    /// lateral patterns of [`lateral_modes`]).
+    pub lateral: Vec<Mode>,
+    /// The neutral position modes `north position` and `east position`, and
+    /// any other exactly zero root (`neutral`).
+    pub position: Vec<Mode>,
+}
+
+impl TwelveStateModes {
+    /// Every mode: longitudinal, lateral, position.
+    pub fn all(&self) -> Vec<&Mode> {
+        self.longitudinal
+            .iter()
+            .chain(&self.lateral)
+            .chain(&self.position)
+            .collect()
+    }
+}
+
+/// The potential-energy share of a longitudinal root of the 12-state model,
+/// `g |dh| / (g |dh| + Vref |dv|)`: the first-order change of the specific
+/// potential energy `g h` against that of the kinetic energy `|v|^2 / 2`
+/// (J/kg, with `|dv|` the magnitude of the body-velocity perturbation).
+/// Near 1 for the height mode (an altitude change at almost constant
+/// speed), about 1/2 for the phugoid (the exchange of the two), small for
+/// the short period.
+pub fn potential_energy_share(v: &[Complex<f64>], vref: f64, g: f64) -> f64 {
+    use crate::equations::state;
+    use crate::position::DOWN;
+    let ep = g * v[DOWN].norm();
+    let dv = (v[state::U].norm_sqr() + v[state::V].norm_sqr() + v[state::W].norm_sqr()).sqrt();
+    let ek = vref * dv;
+    if ep + ek > 0.0 {
+        ep / (ep + ek)
+    } else {
+        0.0
+    }
+}
+
+/// The modes of the 12-state model (states
+/// [`NAMES_12`](crate::position::NAMES_12): `U V W p q r phi theta psi north
+/// east down`) linearized at the state `x0` (m/s, rad/s, rad, m), named from
+/// their eigenvectors; `g` (m/s^2) for the energy share of the height mode.
+///
+/// * The exactly zero roots are named by the structure of `A`: a zero
+///   column of `north` or `east` (nothing depends on the horizontal
+///   position) is the `north position` or `east position` mode, eigenvector
+///   the unit vector of that state; the `heading` is the zero root whose
+///   column `psi` is zero outside the navigation rows: `A e_psi` is the
+///   ground velocity turned by the heading change, a vector of the two
+///   position modes, so `e_psi` is a generalized eigenvector (a Jordan chain
+///   heading -> track) and is the shape given, normalized on `psi`.
+/// * `height`: the real non-zero root with the largest
+///   [`potential_energy_share`], when that share is above 1/2 (the
+///   potential energy dominates): an eigenvector carried by the altitude
+///   (for the trainer at W2, 60 m/s and 1000 m, `lambda = -5.74e-4 1/s`,
+///   share 0.98; the phugoid's share is 1/2, the exchange of the two
+///   energies).
+/// * Every other root is longitudinal or lateral by the larger content of
+///   its eigenvector in the air-velocity and attitude variables of the
+///   chapter: `|u| + |alpha| + |theta|` against `|beta| + |phi|` (`u =
+///   dU/Vref`, `alpha = dW/Vref`, `beta = dV/Vref`). Rates are left out
+///   (in a banked turn a turn-rate change shows in `q` as much as in `r`),
+///   and so are `psi`, north and east, which nothing depends on but the
+///   position. At a decoupled reference the other content is zero to
+///   rounding.
+/// * The other longitudinal roots are named as in [`longitudinal_modes`]
+///   and the lateral ones (with the heading) as in [`lateral_modes`], on
+///   their components in the chapter's variables (`u = dU/Vref`, `alpha =
+///   dW/Vref`, `beta = dV/Vref`).
+///
+/// Shapes have all twelve states (SI units per unit of the state they are
+/// normalized on): `theta` for the longitudinal modes, `down` for the
+/// height, `phi` for the lateral ones, `psi`, `north`, `east` for the
+/// neutral ones.
+pub fn twelve_state_modes(
+    lin: &Linearization<12, 4>,
+    x0: &nalgebra::SVector<f64, 12>,
+    g: f64,
+) -> TwelveStateModes {
+    use crate::equations::state;
+    use crate::position::{DOWN, EAST, NAMES_12, NORTH};
+    let a = &lin.a;
+    let vref = {
+        let v = (x0[state::U].powi(2) + x0[state::V].powi(2) + x0[state::W].powi(2)).sqrt();
+        if v > 0.0 {
+            v
+        } else {
+            1.0
+        }
+    };
+    let unit = |j: usize| -> Vec<Complex<f64>> {
+        (0..12)
+            .map(|i| Complex::new(if i == j { 1.0 } else { 0.0 }, 0.0))
+            .collect()
+    };
+    let zero_column =
+        |j: usize, except: &[usize]| (0..12).all(|i| except.contains(&i) || a[(i, j)] == 0.0);
+    let mut rs = roots(a);
+    // the structural neutral modes, in the order they take the zero roots
+    let mut neutral: Vec<(&str, usize)> = Vec::new();
+    if zero_column(NORTH, &[]) {
+        neutral.push(("north position", NORTH));
+    }
+    if zero_column(EAST, &[]) {
+        neutral.push(("east position", EAST));
+    }
+    if zero_column(state::PSI, &[NORTH, EAST]) {
+        neutral.push(("heading", state::PSI));
+    }
+    let mut position = Vec::new();
+    let mut heading: Option<Root> = None;
+    let mut rest: Vec<Root> = Vec::new();
+    let mut next = 0;
+    for r in rs.drain(..) {
+        if r.re == 0.0 && r.im == 0.0 {
+            if let Some(&(name, j)) = neutral.get(next) {
+                next += 1;
+                let root = Root {
+                    re: 0.0,
+                    im: 0.0,
+                    v: unit(j),
+                };
+                if name == "heading" {
+                    heading = Some(root);
+                } else {
+                    position.push(make_mode(name, &root, &NAMES_12, j));
+                }
+            } else {
+                position.push(make_mode("neutral", &r, &NAMES_12, DOWN));
+            }
+        } else {
+            rest.push(r);
+        }
+    }
+    // the height mode: the real root with the largest potential-energy
+    // share, if the potential energy dominates
+    let height = (0..rest.len())
+        .filter(|&i| rest[i].im == 0.0)
+        .map(|i| (i, potential_energy_share(&rest[i].v, vref, g)))
+        .max_by(|x, y| x.1.total_cmp(&y.1))
+        .filter(|x| x.1 > 0.5)
+        .map(|x| x.0);
+    let height_root = height.map(|h| rest.remove(h));
+    // longitudinal or lateral by the larger content in the chapter's air
+    // velocity and attitude variables
+    let content = |r: &Root, idx: &[usize]| -> f64 {
+        idx.iter()
+            .map(|&i| match i {
+                state::U | state::V | state::W => r.v[i].norm() / vref,
+                _ => r.v[i].norm(),
+            })
+            .sum()
+    };
+    let (lon, lat): (Vec<Root>, Vec<Root>) = rest.into_iter().partition(|r| {
+        content(r, &[state::U, state::W, state::THETA]) >= content(r, &[state::V, state::PHI])
+    });
+    // the chapter's variables of each root, for the naming rules
+    let chapter = |r: &Root, idx: &[usize]| Root {
+        re: r.re,
+        im: r.im,
+        v: idx
+            .iter()
+            .map(|&i| match i {
+                state::U | state::V | state::W => r.v[i] / vref,
+                _ => r.v[i],
+            })
+            .collect(),
+    };
+    let lon_ch: Vec<Root> = lon
+        .iter()
+        .map(|r| chapter(r, &[state::U, state::W, state::Q, state::THETA]))
+        .collect();
+    let lon_refs: Vec<&Root> = lon_ch.iter().collect();
+    let mut longitudinal: Vec<Mode> = longitudinal_names(&lon_refs)
+        .into_iter()
+        .map(|(k, name)| make_mode(&name, &lon[k], &NAMES_12, state::THETA))
+        .collect();
+    longitudinal.sort_by(|a, b| b.wn.total_cmp(&a.wn));
+    if let Some(h) = &height_root {
+        longitudinal.push(make_mode("height", h, &NAMES_12, DOWN));
+    }
+    let mut lat_all: Vec<Root> = lat;
+    if let Some(h) = heading {
+        lat_all.push(h);
+    }
+    let lat_ch: Vec<Root> = lat_all
+        .iter()
+        .map(|r| chapter(r, &[state::V, state::P, state::R, state::PHI, state::PSI]))
+        .collect();
+    let lat_refs: Vec<&Root> = lat_ch.iter().collect();
+    let lateral = lateral_names(&lat_refs)
+        .into_iter()
+        .map(|(k, name)| {
+            let on = if name == "heading" {
+                state::PSI
+            } else {
+                state::PHI
+            };
+            make_mode(&name, &lat_all[k], &NAMES_12, on)
+        })
+        .collect();
+    TwelveStateModes {
+        longitudinal,
+        lateral,
+        position,
+    }
 }
 
 /// A classic approximation of one mode beside the exact eigenvalue.
