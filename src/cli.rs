@@ -7,6 +7,7 @@
 //! flightlin tf [FILE] --output q --input de [--full] [--digits N] [--format text|json]
 //! flightlin plot poles|response|shape|sweep [FILE] -o PATH [kind options]
 //! flightlin modes [FILE] [--format text|json] [--class I] [--category B]
+//! flightlin modes NONLINEAR.toml --speed V --altitude H [condition options] --twelve-state
 //! flightlin sensitivities [FILE] [--top 10]
 //! flightlin verify [FILE] --hand HAND.toml | --chapter [--samples 20]
 //! ```
@@ -142,7 +143,11 @@ pub struct ModesArgs {
     #[arg(long, default_value = "B")]
     pub category: String,
     /// For a nonlinear aircraft: the flight condition to trim at first (the
-    /// modes are those of its derivative aircraft there, same A and B).
+    /// modes are those of its derivative aircraft there, same A and B). With
+    /// `--twelve-state`, the modes of the 12-state model there instead
+    /// (height, heading, north and east position and the usual ones; JSON
+    /// `{"longitudinal", "lateral", "position"}`, shapes over the twelve
+    /// states; --class and --category do not apply).
     #[command(flatten)]
     pub flight: flight::FlightArgs,
 }
@@ -243,6 +248,15 @@ impl Command {
     pub fn run(&self) -> Result<String> {
         match self {
             Command::Linearize(a) => linearize(a),
+            Command::Modes(a) if a.flight.twelve_state => {
+                let file = twelve_state_file(&a.file, "modes")?;
+                let ac = flight::load_nonlinear(file)?;
+                let r = modes::twelve_state_report(&ac, &a.flight.condition()?)?;
+                Ok(match a.format {
+                    OutputFormat::Text => r.to_text(),
+                    OutputFormat::Json => r.to_json_string(),
+                })
+            }
             Command::Modes(a) => {
                 let ac = derivative_or_trimmed(&a.file, &a.flight)?;
                 let r = modes::modes_report(
@@ -256,6 +270,12 @@ impl Command {
                 })
             }
             Command::Sensitivities(a) => {
+                if a.flight.twelve_state {
+                    return Err(Error::InvalidParameter {
+                        field: "--twelve-state".into(),
+                        reason: "sensitivities are those of the decoupled 9-state forms; the 12-state model is for `linearize` and `modes`".into(),
+                    });
+                }
                 let ac = derivative_or_trimmed(&a.file, &a.flight)?;
                 modes::sensitivities_text(&ac, a.top)
             }
@@ -308,6 +328,21 @@ impl Command {
                 (e, s)
             }),
         }
+    }
+}
+
+/// The file of a `--twelve-state` run: it must be a nonlinear aircraft (the
+/// 12-state model needs the density as a function of altitude, which a
+/// derivative aircraft, frozen at its reference, does not have).
+fn twelve_state_file<'a>(file: &'a Option<PathBuf>, command: &str) -> Result<&'a PathBuf> {
+    match file {
+        Some(p) if flight::is_nonlinear_file(p) => Ok(p),
+        _ => Err(Error::InvalidParameter {
+            field: "--twelve-state".into(),
+            reason: format!(
+                "`{command} --twelve-state` needs a nonlinear aircraft file (e.g. aircraft/trainer.toml) and a flight condition: the 12-state model has the density follow the altitude, a derivative aircraft has it frozen at its reference"
+            ),
+        }),
     }
 }
 

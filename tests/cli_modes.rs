@@ -150,3 +150,93 @@ fn sensitivities_list_cg_shifts_per_metre() {
     let first = sp.lines().nth(2).unwrap();
     assert!(first.trim_start().starts_with("dx_cg"), "{first}");
 }
+
+#[test]
+fn modes_of_the_twelve_state_model() {
+    let (code, out, err) = run(&[
+        "modes",
+        "aircraft/trainer.toml",
+        "--speed",
+        "60",
+        "--altitude",
+        "1000",
+        "--twelve-state",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["model"], "12-state");
+    assert_eq!(v["states"].as_array().unwrap().len(), 12);
+    let names = |k: &str| -> Vec<String> {
+        v[k].as_array()
+            .unwrap()
+            .iter()
+            .map(|m| m["name"].as_str().unwrap().to_string())
+            .collect()
+    };
+    assert_eq!(names("longitudinal"), ["short period", "phugoid", "height"]);
+    assert_eq!(
+        names("lateral"),
+        ["heading", "dutch roll", "roll", "spiral"]
+    );
+    assert_eq!(names("position"), ["north position", "east position"]);
+    // the library's modes of the same trim, through the JSON
+    let ac = flightlin::buildup::load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/aircraft/trainer.toml"
+    ))
+    .unwrap();
+    let lib = flightlin::cli::modes::twelve_state_report(
+        &ac,
+        &flightlin::trim::FlightCondition::level(60.0, 1000.0),
+    )
+    .unwrap();
+    let h = &v["longitudinal"][2];
+    let want = lib.modes.longitudinal[2].eigenvalue.0;
+    assert_eq!(h["eigenvalue"][0].as_f64().unwrap(), want);
+    assert!(want < -5.7e-4 && want > -5.8e-4, "{want}");
+    assert_eq!(h["normalized_on"], "down");
+    assert_eq!(h["shape"].as_object().unwrap().len(), 12);
+    assert!(h["period"].is_null());
+    // text
+    let (code, text, err) = run(&[
+        "modes",
+        "aircraft/trainer.toml",
+        "--speed",
+        "60",
+        "--altitude",
+        "1000",
+        "--twelve-state",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    for want in [
+        "height",
+        "north position",
+        "east position",
+        "heading",
+        "12-state model",
+    ] {
+        assert!(text.contains(want), "{want}: {text}");
+    }
+}
+
+#[test]
+fn twelve_state_needs_a_nonlinear_aircraft() {
+    for args in [
+        &["modes", "--twelve-state"][..],
+        &["modes", "aircraft/navion.toml", "--twelve-state"][..],
+        &[
+            "sensitivities",
+            "aircraft/trainer.toml",
+            "--speed",
+            "60",
+            "--twelve-state",
+        ][..],
+    ] {
+        let (code, out, err) = run(args);
+        assert_eq!(code, 2, "{args:?}: {out}{err}");
+        assert!(out.is_empty());
+        assert!(err.contains("--twelve-state"), "{err}");
+    }
+}

@@ -1,14 +1,17 @@
 //! The `modes`, `sensitivities` and `verify` subcommands.
 
+use crate::buildup::{BuildUp, NonlinearAircraft};
 use crate::chapter::{project_lateral, project_longitudinal, ChapterScaling};
 use crate::error::{Error, Result};
 use crate::handling::{self, AircraftClass, Category};
 use crate::linearize::linearize_aircraft;
 use crate::modes::{
     approximation_json, lateral_approximations, lateral_modes, longitudinal_approximations,
-    longitudinal_modes, mode_json, Approximation, Mode,
+    longitudinal_modes, mode_json, twelve_state_modes, Approximation, Mode, TwelveStateModes,
 };
+use crate::position::{linearize12, state12, NAMES_12};
 use crate::stability_derivatives::{arg, coef, DerivativeAircraft};
+use crate::trim::{trim, FlightCondition, TrimOptions};
 use crate::verify::{load_hand, parse_hand, verify, Mismatch};
 use nalgebra::SVector;
 use std::fmt::Write as _;
@@ -100,33 +103,7 @@ impl ModesReport {
                 &self.lateral,
             ),
         ] {
-            let _ = writeln!(s, "\n== {title} ==");
-            for m in modes.iter() {
-                let opt = |x: Option<f64>| x.map(|v| format!("{v:.4} s")).unwrap_or("-".into());
-                let _ = writeln!(
-                    s,
-                    "{:<24} lambda = {:.6} {} {:.6}i 1/s  wn = {:.4} rad/s  zeta = {:.4}  period = {}  t_half = {}",
-                    m.name,
-                    m.eigenvalue.0,
-                    if m.eigenvalue.1 > 0.0 { "+-" } else { "+" },
-                    m.eigenvalue.1,
-                    m.wn,
-                    m.zeta,
-                    opt(m.period),
-                    opt(m.t_half)
-                );
-                let shape: Vec<String> = m
-                    .shape
-                    .iter()
-                    .map(|(n, mag, ph)| format!("{n} {mag:.4}/{ph:.1}deg"))
-                    .collect();
-                let _ = writeln!(
-                    s,
-                    "    shape (normalized on {}): {}",
-                    m.normalized_on,
-                    shape.join(", ")
-                );
-            }
+            write_modes(&mut s, title, modes);
         }
         let _ = writeln!(s, "\n== Classic approximations ==");
         for a in &self.approximations {
@@ -153,6 +130,121 @@ impl ModesReport {
                 c.name, c.value, c.unit, c.limits, c.source
             );
         }
+        s
+    }
+}
+
+/// One block of modes as text: a `== title ==` line, then per mode its
+/// eigenvalue (1/s), `wn` (rad/s), `zeta`, period and time to half
+/// amplitude (s, negative: to double), and its shape (magnitude / phase).
+fn write_modes(s: &mut String, title: &str, modes: &[Mode]) {
+    let _ = writeln!(s, "\n== {title} ==");
+    for m in modes.iter() {
+        let opt = |x: Option<f64>| x.map(|v| format!("{v:.4} s")).unwrap_or("-".into());
+        let _ = writeln!(
+            s,
+            "{:<24} lambda = {:.6} {} {:.6}i 1/s  wn = {:.4} rad/s  zeta = {:.4}  period = {}  t_half = {}",
+            m.name,
+            m.eigenvalue.0,
+            if m.eigenvalue.1 > 0.0 { "+-" } else { "+" },
+            m.eigenvalue.1,
+            m.wn,
+            m.zeta,
+            opt(m.period),
+            opt(m.t_half)
+        );
+        let shape: Vec<String> = m
+            .shape
+            .iter()
+            .map(|(n, mag, ph)| format!("{n} {mag:.4}/{ph:.1}deg"))
+            .collect();
+        let _ = writeln!(
+            s,
+            "    shape (normalized on {}): {}",
+            m.normalized_on,
+            shape.join(", ")
+        );
+    }
+}
+
+/// The modes of a nonlinear aircraft's 12-state model
+/// ([`crate::position`]) at a trim, named by
+/// [`crate::modes::twelve_state_modes`].
+#[derive(Debug, Clone)]
+pub struct TwelveStateReport {
+    /// Aircraft name.
+    pub aircraft: String,
+    /// The flight condition of the trim, in words.
+    pub condition: String,
+    /// The modes.
+    pub modes: TwelveStateModes,
+}
+
+/// Trim a nonlinear aircraft at `cond` and name the modes of its 12-state
+/// model there (position north 0, east 0, altitude of the condition), as
+/// `flightlin linearize FILE --twelve-state` linearizes it.
+pub fn twelve_state_report(
+    ac: &NonlinearAircraft<BuildUp>,
+    cond: &FlightCondition,
+) -> Result<TwelveStateReport> {
+    let t = trim(ac, cond, &TrimOptions::default())?;
+    let x0 = state12(&t.state, 0.0, 0.0, t.altitude);
+    let lin = linearize12(ac, &x0, &t.controls)?;
+    Ok(TwelveStateReport {
+        aircraft: ac.name.clone(),
+        condition: crate::cli::flight::describe(&Some(*cond)),
+        modes: twelve_state_modes(&lin, &x0, ac.g),
+    })
+}
+
+impl TwelveStateReport {
+    /// `{"model": "12-state", "states": [...], "longitudinal": [MODE...],
+    /// "lateral": [MODE...], "position": [MODE...]}` with `MODE` as for the
+    /// decoupled forms and shapes over the twelve states.
+    pub fn to_json_string(&self) -> String {
+        let v = serde_json::json!({
+            "aircraft": self.aircraft,
+            "condition": self.condition,
+            "model": "12-state",
+            "states": NAMES_12,
+            "longitudinal": self.modes.longitudinal.iter().map(mode_json).collect::<Vec<_>>(),
+            "lateral": self.modes.lateral.iter().map(mode_json).collect::<Vec<_>>(),
+            "position": self.modes.position.iter().map(mode_json).collect::<Vec<_>>(),
+        });
+        format!("{v}\n")
+    }
+
+    /// The modes as text, by group; shapes in SI units (m/s, rad/s, rad, m)
+    /// per unit of the state they are normalized on.
+    pub fn to_text(&self) -> String {
+        let mut s = String::new();
+        let _ = writeln!(s, "Aircraft: {}", self.aircraft);
+        let _ = writeln!(
+            s,
+            "12-state model (states {}; air density following the altitude) at the trim: {}",
+            NAMES_12.join(" "),
+            self.condition
+        );
+        let _ = writeln!(
+            s,
+            "Shapes in SI units (m/s, rad/s, rad, m) per unit of the state they are normalized on; \
+             the classic approximations and handling qualities are those of the decoupled forms (flightlin modes FILE without --twelve-state)."
+        );
+        write_modes(
+            &mut s,
+            "Longitudinal modes (with the height mode)",
+            &self.modes.longitudinal,
+        );
+        write_modes(
+            &mut s,
+            "Lateral-directional modes (with the heading)",
+            &self.modes.lateral,
+        );
+        write_modes(
+            &mut s,
+            "Position modes (neutral: nothing depends on north or east)",
+            &self.modes.position,
+        );
         s
     }
 }
