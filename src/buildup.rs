@@ -953,6 +953,15 @@ pub trait ModelChecks {
         let _ = air;
         Vec::new()
     }
+
+    /// `Ok` when the model can be trimmed and linearized at this airspeed
+    /// (m/s); otherwise [`Error::OutOfRange`] naming the airspeed. For a
+    /// check before a solve (the domain of the final point is
+    /// [`ModelChecks::check_domain`]).
+    fn check_airspeed(&self, airspeed: f64) -> Result<()> {
+        let _ = airspeed;
+        Ok(())
+    }
 }
 
 impl<T: ModelChecks> ModelChecks for &T {
@@ -961,6 +970,9 @@ impl<T: ModelChecks> ModelChecks for &T {
     }
     fn one_sided(&self, air: &AirData<f64>) -> Vec<String> {
         (**self).one_sided(air)
+    }
+    fn check_airspeed(&self, airspeed: f64) -> Result<()> {
+        (**self).check_airspeed(airspeed)
     }
 }
 
@@ -1004,6 +1016,19 @@ pub fn check_air_data(v: &Vector3<f64>) -> Result<()> {
 }
 
 impl ModelChecks for BuildUp {
+    /// At least [`MIN_AIRSPEED`], finite.
+    fn check_airspeed(&self, airspeed: f64) -> Result<()> {
+        // a negative airspeed is refused as such, not as its magnitude
+        check_air_data(&Vector3::new(airspeed.max(0.0), 0.0, 0.0)).map_err(|e| match e {
+            Error::OutOfRange { field, reason, .. } => Error::OutOfRange {
+                field,
+                value: airspeed,
+                reason,
+            },
+            e => e,
+        })
+    }
+
     fn check_domain(&self, air: &AirData<f64>) -> Result<()> {
         check_air_data(&air.v)?;
         let st = self.state(air);

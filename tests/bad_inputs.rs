@@ -1378,3 +1378,103 @@ fn trim_outside_an_error_table_is_reported() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Zero and near-zero airspeed in the build-up model: `sqrt` and `atan2`
+/// have no derivative at `V_a = 0`; the model's domain check names the
+/// airspeed (or alpha at `U = W = 0`), a trim asked there is refused by
+/// the condition's check or fails with a typed error, never a NaN trim.
+#[test]
+fn zero_airspeed_in_the_build_up_model() {
+    use flightlin::aerodynamics::AirData;
+    use flightlin::buildup::{check_air_data, ModelChecks, MIN_AIRSPEED};
+    use nalgebra::{SVector, Vector3};
+    let ac = buildup::parse(TRAINER, "trainer.toml", "trainer").expect("valid");
+    let air = |v: Vector3<f64>| AirData {
+        v,
+        omega: Vector3::zeros(),
+        v_dot: Vector3::zeros(),
+        controls: SVector::<f64, 4>::new(0.5, 0.0, 0.0, 0.0),
+        rho: 1.225,
+    };
+    for v in [
+        Vector3::zeros(),
+        Vector3::new(1e-9, 0.0, 1e-9),
+        Vector3::new(f64::NAN, 0.0, 0.0),
+    ] {
+        match ac.aero.check_domain(&air(v)) {
+            Err(Error::OutOfRange { field, reason, .. }) => {
+                assert_eq!(field, "airspeed");
+                assert!(reason.contains("no derivative"), "{reason}");
+            }
+            other => panic!("{v:?}: expected OutOfRange airspeed, got {other:?}"),
+        }
+    }
+    // pure sideslip: U = W = 0, V = 30 m/s
+    match check_air_data(&Vector3::new(0.0, 30.0, 0.0)) {
+        Err(Error::OutOfRange { field, .. }) => assert!(field.contains("alpha"), "{field}"),
+        other => panic!("expected OutOfRange alpha, got {other:?}"),
+    }
+    assert!(check_air_data(&Vector3::new(60.0, 0.0, 2.0)).is_ok());
+    assert!(check_air_data(&Vector3::new(2.0 * MIN_AIRSPEED, 0.0, 0.0)).is_ok());
+    // the check before a solve
+    for v in [0.0, 1e-300, 1e-9, -1.0, f64::NAN] {
+        match ac.aero.check_airspeed(v) {
+            Err(Error::OutOfRange { field, .. }) => assert_eq!(field, "airspeed"),
+            other => panic!("V = {v}: {other:?}"),
+        }
+    }
+    assert!(ac.aero.check_airspeed(60.0).is_ok());
+    // trims at and near zero airspeed in the library: a typed error, never
+    // a trim (the solver itself does not call check_airspeed yet, so the
+    // error may be the solver's)
+    let opts = flightlin::trim::TrimOptions::default();
+    for v in [0.0, 1e-300, 1e-9, 1e-3] {
+        let c = flightlin::trim::FlightCondition::level(v, 1000.0);
+        match flightlin::trim::trim(&ac, &c, &opts) {
+            Ok(t) => panic!("V = {v}: trimmed at {:?}", t.state),
+            Err(e) => assert!(
+                matches!(
+                    e,
+                    Error::OutOfRange { .. }
+                        | Error::TrimNotConverged { .. }
+                        | Error::EulerSingularity { .. }
+                ),
+                "V = {v}: {e:?}"
+            ),
+        }
+    }
+    // through the binary: exit 2, the airspeed and the option named
+    let dir = fresh_dir("zero_airspeed");
+    for cmd in ["trim", "linearize", "derivatives"] {
+        let args: Vec<String> = [cmd, &manifest("aircraft/trainer.toml"), "--speed", "1e-9"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        check_run(
+            "zero_airspeed",
+            &dir,
+            &args,
+            &["--speed".into(), "airspeed".into(), "no derivative".into()],
+        );
+    }
+    let args: Vec<String> = [
+        "sweep",
+        &manifest("aircraft/trainer.toml"),
+        "--speed",
+        "1e-9:60:3",
+        "--altitude",
+        "0",
+        "--out",
+        &dir.join("s.csv").display().to_string(),
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    check_run(
+        "zero_airspeed_sweep",
+        &dir,
+        &args,
+        &["--speed".into(), "airspeed".into()],
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -211,12 +211,32 @@ pub fn describe(c: &Option<FlightCondition>) -> String {
     format!("{what}, V = {} m/s, h = {} m", c.airspeed, c.altitude)
 }
 
+/// The airspeed of a condition checked against the model
+/// ([`buildup::ModelChecks::check_airspeed`]: the build-up has no
+/// derivatives at zero airspeed), the error naming `--speed`.
+fn check_speed(ac: &NonlinearAircraft<BuildUp>, cond: &FlightCondition) -> Result<()> {
+    use crate::buildup::ModelChecks;
+    ac.aero.check_airspeed(cond.airspeed).map_err(|e| match e {
+        Error::OutOfRange {
+            field,
+            value,
+            reason,
+        } => Error::OutOfRange {
+            field: format!("--speed ({field})"),
+            value,
+            reason,
+        },
+        e => e,
+    })
+}
+
 /// Trim and the text or JSON of the result.
 pub fn trim_output(
     ac: &NonlinearAircraft<BuildUp>,
     cond: &FlightCondition,
     json: bool,
 ) -> Result<String> {
+    check_speed(ac, cond)?;
     let t = trim(ac, cond, &TrimOptions::default())?;
     Ok(if json {
         format!("{}\n", trim_json(ac, &t))
@@ -315,6 +335,7 @@ pub fn linearize_at_trim(
     cond: &FlightCondition,
     json: bool,
 ) -> Result<String> {
+    check_speed(ac, cond)?;
     let t = trim(ac, cond, &TrimOptions::default())?;
     let lin = t.linearize(ac)?;
     let da = derivative_aircraft(ac, &t)?;
@@ -370,6 +391,7 @@ pub fn linearize12_at_trim(
     json: bool,
 ) -> Result<String> {
     use crate::position::{linearize12, state12, NAMES_12};
+    check_speed(ac, cond)?;
     let t = trim(ac, cond, &TrimOptions::default())?;
     let l = linearize12(ac, &state12(&t.state, 0.0, 0.0, t.altitude), &t.controls)?;
     let ev = eigenvalues(&l.a);
@@ -546,6 +568,15 @@ pub fn sweep_cmd(a: &SweepArgs) -> Result<String> {
             ),
         });
     }
+    {
+        use crate::buildup::ModelChecks;
+        ac.aero
+            .check_airspeed(speeds.start)
+            .map_err(|e| Error::InvalidParameter {
+                field: "--speed".into(),
+                reason: format!("the range `{}` starts too low: {e}", a.speed),
+            })?;
+    }
     for (end, h) in [("starts", alts.start), ("ends", alts.stop)] {
         if crate::atmosphere::check_altitude(h).is_err() {
             return Err(Error::InvalidParameter {
@@ -683,6 +714,7 @@ pub fn derivatives_cmd(
     cond: &FlightCondition,
     out: Option<&Path>,
 ) -> Result<String> {
+    check_speed(ac, cond)?;
     let t = trim(ac, cond, &TrimOptions::default())?;
     let da = derivative_aircraft(ac, &t)?;
     let text = format!(
