@@ -406,7 +406,11 @@ impl Placer {
     }
 }
 
-/// Draw `text` with a white halo box at top-left `(x, y)` (pixels).
+/// Pixels between the lines of a multi-line label.
+const LINE_GAP: i32 = 2;
+
+/// Draw `text` (one line, or several separated by `\n`) with a white halo
+/// box at top-left `(x, y)` (pixels); `(w, h)` is its [`text_size`].
 fn label_box<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     text: &str,
@@ -419,17 +423,29 @@ fn label_box<DB: DrawingBackend>(
         WHITE.mix(0.8).filled(),
     ))
     .ctx()?;
-    root.draw(&Text::new(text.to_string(), (x, y), style.clone()))
-        .ctx()
+    let mut ly = y;
+    for line in text.split('\n') {
+        root.draw(&Text::new(line.to_string(), (x, ly), style.clone()))
+            .ctx()?;
+        let (_, lh) = root.estimate_text_size(line, style).ctx()?;
+        ly += lh as i32 + LINE_GAP;
+    }
+    Ok(())
 }
 
+/// Width and height (pixels) of a label, its lines stacked.
 fn text_size<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     text: &str,
     style: &TextStyle,
 ) -> std::result::Result<(i32, i32), String> {
-    let (w, h) = root.estimate_text_size(text, style).ctx()?;
-    Ok((w as i32, h as i32))
+    let (mut w, mut h) = (0i32, -LINE_GAP);
+    for line in text.split('\n') {
+        let (lw, lh) = root.estimate_text_size(line, style).ctx()?;
+        w = w.max(lw as i32);
+        h += lh as i32 + LINE_GAP;
+    }
+    Ok((w, h.max(0)))
 }
 
 /// A title line and an optional subtitle, centred in the top band.
@@ -665,17 +681,54 @@ impl PoleMap<'_> {
             placer.reserve((l, t, l + w, t + h));
         }
         let style = font(14.0);
-        for &(i, c) in &pix {
+        for (c, l) in self.labels(labelled, &pix, chart.backend_coord(&(0.0, 0.0))) {
+            let size = text_size(root, &l, &style)?;
+            let (lx, ly) = placer.place(c, size, (0.0, 0.0));
+            label_box(root, &l, (lx, ly), size, &style)?;
+        }
+        Ok(())
+    }
+}
+
+impl PoleMap<'_> {
+    /// The labels of a panel, at their poles' pixels: poles at the same
+    /// eigenvalue (the neutral roots of the 12-state model at the origin)
+    /// share one label listing their names, one per line; a non-zero pole drawn within a
+    /// marker of the origin (the height mode beside the phugoid) has its
+    /// eigenvalue added, `name (λ = -5.74e-4)`, since the scale cannot show
+    /// it.
+    fn labels(
+        &self,
+        labelled: &[usize],
+        pix: &[(usize, (i32, i32))],
+        origin: (i32, i32),
+    ) -> Vec<((i32, i32), String)> {
+        let mut out: Vec<((i32, i32), String, (f64, f64))> = Vec::new();
+        for &(i, c) in pix {
             if !labelled.contains(&i) {
                 continue;
             }
-            if let Some(l) = &self.poles[i].label {
-                let size = text_size(root, l, &style)?;
-                let (lx, ly) = placer.place(c, size, (0.0, 0.0));
-                label_box(root, l, (lx, ly), size, &style)?;
+            let p = &self.poles[i];
+            let Some(name) = &p.label else {
+                continue;
+            };
+            if let Some(same) = out.iter_mut().find(|o| o.2 == (p.re, p.im)) {
+                same.1 = format!("{}\n{name}", same.1);
+                continue;
             }
+            let near_origin = (c.0 - origin.0).abs() <= 7 && (c.1 - origin.1).abs() <= 7;
+            let text = if near_origin && p.re.hypot(p.im) > 0.0 {
+                if p.im == 0.0 {
+                    format!("{name} (λ = {:.2e})", p.re)
+                } else {
+                    format!("{name} (λ = {:.2e} ± {:.2e}i)", p.re, p.im.abs())
+                }
+            } else {
+                name.clone()
+            };
+            out.push((c, text, (p.re, p.im)));
         }
-        Ok(())
+        out.into_iter().map(|(c, t, _)| (c, t)).collect()
     }
 }
 

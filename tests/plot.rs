@@ -334,3 +334,55 @@ fn sweep_points_are_sorted_and_non_finite_ones_skipped() {
     check_svg(&p, "sweep");
     assert!(std::fs::read_to_string(&p).unwrap().contains("CG (% MAC)"));
 }
+
+/// The 12-state model of the trainer at W2 (60 m/s, 1000 m): its modes in
+/// three groups, with the height mode and the three neutral roots at the
+/// origin.
+fn twelve_state_modes_w2() -> flightlin::modes::TwelveStateModes {
+    let ac = flightlin::buildup::load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/aircraft/trainer.toml"
+    ))
+    .unwrap();
+    let r = flightlin::cli::modes::twelve_state_report(
+        &ac,
+        &flightlin::trim::FlightCondition::level(60.0, 1000.0),
+    )
+    .unwrap();
+    r.modes
+}
+
+#[test]
+fn pole_map_of_the_twelve_state_model() {
+    let m = twelve_state_modes_w2();
+    let d = dir("poles12");
+    let groups: [(&str, &[Mode]); 3] = [
+        ("longitudinal", &m.longitudinal),
+        ("lateral", &m.lateral),
+        ("position (neutral)", &m.position),
+    ];
+    for ext in ["svg", "png"] {
+        let p = d.join(format!("poles12.{ext}"));
+        let got = plot_pole_map(&p, "trainer W2: 12-state poles", &groups).unwrap();
+        assert_eq!(got, p);
+        if ext == "svg" {
+            check_svg(&p, "trainer W2: 12-state poles");
+            let s = std::fs::read_to_string(&p).unwrap();
+            for label in ["heading", "north position", "east position", "spiral"] {
+                assert!(s.contains(&format!("\n{label}\n")), "{label}");
+            }
+            // the height root is drawn on the neutral ones at this scale: its
+            // label gives the value
+            let h = m.longitudinal.iter().find(|x| x.name == "height").unwrap();
+            assert!(
+                s.contains(&format!("\nheight (λ = {:.2e})\n", h.eigenvalue.0)),
+                "height label"
+            );
+        } else {
+            check_png(&p);
+        }
+    }
+    if let Ok(keep) = std::env::var("FLIGHTLIN_KEEP_PLOTS") {
+        let _ = std::fs::copy(d.join("poles12.png"), Path::new(&keep).join("poles12.png"));
+    }
+}
