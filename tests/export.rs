@@ -1,8 +1,9 @@
 //! Exports: every number of every matrix parses back to identical bits
 //! from CSV, Markdown, LaTeX, the MATLAB script and the Python script; the
-//! Python script is run with numpy and python-control when they are
-//! installed (checked at run time; skipped with a note otherwise) and the
-//! matrices Python holds are compared bit for bit.
+//! Python script is run with numpy and python-control, and the MATLAB
+//! script with GNU Octave and its `control` package, when they are
+//! installed (checked at run time; skipped with a note otherwise), and the
+//! matrices and names the `ss` objects hold are compared bit for bit.
 
 use flightlin::aircraft_file::default_aircraft;
 use flightlin::chapter::{project_lateral, project_longitudinal, ChapterScaling};
@@ -335,6 +336,33 @@ fn python_script_round_trips_and_runs() {
         String::from_utf8_lossy(&out.stderr)
     );
     let stdout = String::from_utf8(out.stdout).unwrap();
+    let seen = check_printed(&m, &stdout, "python-control");
+    assert_eq!(seen, 4 * m.len(), "{stdout}");
+}
+
+/// The Octave binary with the `control` package, if there is one
+/// (`octave-cli`, else `octave`).
+fn octave_with_control() -> Option<&'static str> {
+    ["octave-cli", "octave"].into_iter().find(|bin| {
+        Command::new(bin)
+            .args([
+                "--no-gui",
+                "--no-init-file",
+                "--quiet",
+                "--eval",
+                "pkg load control",
+            ])
+            .output()
+            .map(|o| o.status.success())
+            .unwrap_or(false)
+    })
+}
+
+/// Read the `names` and `mat` lines printed by the checking scripts: the
+/// state, input and output names and every matrix, each number as printed
+/// (17 significant digits round-trip a double); returns how many matrices
+/// were compared.
+fn check_printed(m: &[(String, StateSpace)], stdout: &str, tool: &str) -> usize {
     let mut seen = 0;
     for line in stdout.lines() {
         let f: Vec<&str> = line.split(' ').collect();
@@ -350,9 +378,9 @@ fn python_script_round_trips_and_runs() {
                         s.split('|').map(String::from).collect::<Vec<_>>()
                     }
                 };
-                assert_eq!(split(parts[0]), ss.states);
-                assert_eq!(split(parts[1]), ss.inputs);
-                assert_eq!(split(parts[2].trim_end()), ss.outputs);
+                assert_eq!(split(parts[0]), ss.states, "{tool} {}", f[1]);
+                assert_eq!(split(parts[1]), ss.inputs, "{tool} {}", f[1]);
+                assert_eq!(split(parts[2].trim_end()), ss.outputs, "{tool} {}", f[1]);
             }
             "mat" => {
                 let (r, c): (usize, usize) = (f[3].parse().unwrap(), f[4].parse().unwrap());
@@ -364,14 +392,55 @@ fn python_script_round_trips_and_runs() {
                 let got = DMatrix::from_row_slice(r, c, &vals);
                 assert_bits(
                     &got,
-                    original(&m, f[1], f[2]),
-                    &format!("python-control {}:{}", f[1], f[2]),
+                    original(m, f[1], f[2]),
+                    &format!("{tool} {}:{}", f[1], f[2]),
                 );
                 seen += 1;
             }
             _ => {}
         }
     }
+    seen
+}
+
+#[test]
+fn matlab_script_runs_in_octave() {
+    let m = models();
+    let text = to_matlab(&refs(&m)).unwrap();
+    let Some(octave) = octave_with_control() else {
+        eprintln!("note: GNU Octave with the control package not available; the MATLAB export was checked by parsing only");
+        return;
+    };
+    // the script, then a checker printing what the ss objects hold
+    let mut script = text.clone();
+    script.push_str(
+        "\nfor n_ = {'full', 'lon', 'lat', 'special'}\n\
+         \x20 s_ = eval(n_{1});\n\
+         \x20 if ~isa(s_, 'ss'), error('%s is not an ss object', n_{1}); end\n\
+         \x20 printf('names %s %s # %s # %s\\n', n_{1}, strjoin(s_.stname(:)', '|'), strjoin(s_.inname(:)', '|'), strjoin(s_.outname(:)', '|'));\n\
+         \x20 k_ = {'A', 'B', 'C', 'D'};\n\
+         \x20 v_ = {s_.a, s_.b, s_.c, s_.d};\n\
+         \x20 for j_ = 1:4\n\
+         \x20   x_ = v_{j_};\n\
+         \x20   printf('mat %s %s %d %d', n_{1}, k_{j_}, rows(x_), columns(x_)); printf(' %.17g', x_'); printf('\\n');\n\
+         \x20 end\n\
+         end\n",
+    );
+    let path = std::env::temp_dir().join(format!("flightlin_export_{}.m", std::process::id()));
+    std::fs::write(&path, &script).unwrap();
+    let out = Command::new(octave)
+        .args(["--no-gui", "--no-init-file", "--quiet", "--eval"])
+        .arg(format!("source('{}')", path.display()))
+        .output()
+        .unwrap();
+    let _ = std::fs::remove_file(&path);
+    assert!(
+        out.status.success(),
+        "octave failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stdout = String::from_utf8(out.stdout).unwrap();
+    let seen = check_printed(&m, &stdout, "octave");
     assert_eq!(seen, 4 * m.len(), "{stdout}");
 }
 
