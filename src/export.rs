@@ -755,7 +755,9 @@ fn model_header(out: &mut String, comment: &str, name: &str, ss: &StateSpace) {
 /// A MATLAB/Octave script: per model the variables `NAME_A`, `NAME_B`,
 /// `NAME_C`, `NAME_D` (lossless literals) and `NAME = ss(NAME_A, NAME_B,
 /// NAME_C, NAME_D, 'StateName', {...}, 'InputName', {...}, 'OutputName',
-/// {...})`; under Octave it loads the `control` package first.
+/// {...})`; under Octave it loads the `control` package first. Checked by
+/// running it in GNU Octave 7.3 with `control` 3.4.0 (`tests/export.rs`:
+/// names and every matrix of the `ss` objects round-trip bit for bit).
 pub fn to_matlab(models: &[(&str, &StateSpace)]) -> Result<String> {
     check_models(models)?;
     let mut out = String::from(

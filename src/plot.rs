@@ -703,7 +703,13 @@ impl PoleMap<'_> {
         pix: &[(usize, (i32, i32))],
         origin: (i32, i32),
     ) -> Vec<((i32, i32), String)> {
-        let mut out: Vec<((i32, i32), String, (f64, f64))> = Vec::new();
+        /// A label being built: its pole's pixel, its text, its eigenvalue.
+        struct Label {
+            at: (i32, i32),
+            text: String,
+            eigenvalue: (f64, f64),
+        }
+        let mut out: Vec<Label> = Vec::new();
         for &(i, c) in pix {
             if !labelled.contains(&i) {
                 continue;
@@ -712,8 +718,8 @@ impl PoleMap<'_> {
             let Some(name) = &p.label else {
                 continue;
             };
-            if let Some(same) = out.iter_mut().find(|o| o.2 == (p.re, p.im)) {
-                same.1 = format!("{}\n{name}", same.1);
+            if let Some(same) = out.iter_mut().find(|o| o.eigenvalue == (p.re, p.im)) {
+                same.text = format!("{}\n{name}", same.text);
                 continue;
             }
             let near_origin = (c.0 - origin.0).abs() <= 7 && (c.1 - origin.1).abs() <= 7;
@@ -726,9 +732,13 @@ impl PoleMap<'_> {
             } else {
                 name.clone()
             };
-            out.push((c, text, (p.re, p.im)));
+            out.push(Label {
+                at: c,
+                text,
+                eigenvalue: (p.re, p.im),
+            });
         }
-        out.into_iter().map(|(c, t, _)| (c, t)).collect()
+        out.into_iter().map(|l| (l.at, l.text)).collect()
     }
 }
 

@@ -9,8 +9,8 @@
 //!    reference coefficients solved from its own residual; its eigenvalues
 //!    at a moved CG equal those of `CgShifted`, and their central finite
 //!    differences equal the hyper-dual sensitivities;
-//! 2. the textbook CG-shift rule `Cm_alpha(G) = Cm_alpha + CZ_alpha dx / c
-//!    - CX_alpha dz / c` (with `h` positive aft, `dh = -dx/c`, Nelson 1998
+//! 2. the textbook CG-shift rule `Cm_alpha(G) = Cm_alpha + CZ_alpha dx / c -
+//!    CX_alpha dz / c` (with `h` positive aft, `dh = -dx/c`, Nelson 1998
 //!    ch. 2: `Cm_alpha - CZ_alpha dh`) and the other first-order transfer
 //!    rules, derived by hand below, against `dK/dp`, `dM/dp`;
 //! 3. symmetry: `dy` only couples, so its first-order effect on the decoupled
@@ -264,9 +264,9 @@ fn lateral_cg_shift_has_no_first_order_effect() {
 /// dy, dz)` the position of G from R (x forward, z down) and `f = (X, Y,
 /// Z)` the aerodynamic force:
 ///
-/// * `M_G = M_R - (d x f)_y = M_R + dx Z - dz X`, so `Cm(G) = Cm + (dx/c) CZ
-///   - (dz/c) CX` and `Cm_alpha(G) = Cm_alpha + CZ_alpha dx/c - CX_alpha
-///   dz/c`. Sign check: a CG moved forward (`dx > 0`) with `CZ_alpha < 0`
+/// * `M_G = M_R - (d x f)_y = M_R + dx Z - dz X`, so `Cm(G) = Cm + (dx/c)
+///   CZ - (dz/c) CX` and `Cm_alpha(G) = Cm_alpha + CZ_alpha dx/c -
+///   CX_alpha dz/c`. Sign check: a CG moved forward (`dx > 0`) with `CZ_alpha < 0`
 ///   makes `Cm_alpha` more negative, more stable, as it must; with the
 ///   textbook's `h` positive aft (`dh = -dx/c`) this is `Cm_alpha -
 ///   CZ_alpha dh` (Nelson 1998, ch. 2: `Cm_alpha = CL_alpha (h - h_n)`,
