@@ -200,6 +200,7 @@ fn commands(kind: Kind, file: &str, dir: &Path) -> Vec<Vec<String>> {
         ],
         Kind::Nonlinear => vec![
             v(&["trim", file, "--speed", "60", "--altitude", "1000"]),
+            v(&["linearize", file, "--speed", "60", "--altitude", "1000"]),
             v(&[
                 "sweep",
                 file,

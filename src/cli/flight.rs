@@ -167,13 +167,26 @@ impl FlightArgs {
 }
 
 /// True when the file is a nonlinear (build-up) aircraft: a TOML file with
-/// an `[aero]` table (a derivative aircraft has `[derivatives]`).
+/// an `[aero]` table (a derivative aircraft has `[derivatives]`). A file
+/// that is not valid TOML counts as nonlinear when a line opens an `[aero`
+/// table and none `[derivatives]`, so that the build-up reader reports its
+/// syntax error (with the line) rather than the derivative reader.
 pub fn is_nonlinear_file(path: &Path) -> bool {
-    std::fs::read_to_string(path)
-        .ok()
-        .and_then(|t| t.parse::<toml::Table>().ok())
-        .map(|t| t.contains_key("aero") && !t.contains_key("derivatives"))
-        .unwrap_or(false)
+    let Ok(text) = std::fs::read_to_string(path) else {
+        return false;
+    };
+    match text.parse::<toml::Table>() {
+        Ok(t) => t.contains_key("aero") && !t.contains_key("derivatives"),
+        Err(_) => {
+            let opens = |name: &str| {
+                text.lines().any(|l| {
+                    l.trim_start().trim_start_matches('[').starts_with(name)
+                        && l.trim_start().starts_with('[')
+                })
+            };
+            opens("aero") && !opens("derivatives")
+        }
+    }
 }
 
 /// Load a nonlinear aircraft file.
