@@ -1135,6 +1135,21 @@ fn arg_cases() -> Vec<ArgCase> {
             lib: Some((|| level(-5.0, 0.0), "OutOfRange")),
         },
         ArgCase {
+            name: "sweep_too_many_points",
+            args: &[
+                "sweep",
+                "{trainer}",
+                "--speed",
+                "50:60:18446744073709551615",
+                "--altitude",
+                "0:1000:3",
+                "--out",
+                "{dir}/s.csv",
+            ],
+            words: &["--speed, --altitude", "more than a sweep takes"],
+            lib: None,
+        },
+        ArgCase {
             name: "sweep_unknown_output_format",
             args: &[
                 "sweep",

@@ -603,7 +603,20 @@ pub fn sweep_cmd(a: &SweepArgs) -> Result<String> {
             });
         }
     }
-    let total = (speeds.count * alts.count) as u64;
+    /// The most points a sweep takes (about an hour on two cores).
+    const MAX_POINTS: usize = 1_000_000_000;
+    let total = match speeds.count.checked_mul(alts.count) {
+        Some(n) if n <= MAX_POINTS => n as u64,
+        _ => {
+            return Err(Error::InvalidParameter {
+                field: "--speed, --altitude".into(),
+                reason: format!(
+                    "{} x {} points is more than a sweep takes ({MAX_POINTS}); use coarser ranges",
+                    speeds.count, alts.count
+                ),
+            })
+        }
+    };
     let bar = if std::io::IsTerminal::is_terminal(&std::io::stderr()) {
         let b = indicatif::ProgressBar::new(total);
         b.set_style(
