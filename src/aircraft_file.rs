@@ -67,6 +67,63 @@ pub const DEFAULT_AIRCRAFT_CITATION: &str =
 /// not given: standard gravity.
 pub const DEFAULT_G: f64 = 9.80665;
 
+/// The largest magnitude a number of an aircraft file may have (mass in
+/// kg, inertia in kg m^2, lengths in m, speed in m/s, ...): beyond it the
+/// products of the linearization overflow (and a non-finite matrix has no
+/// eigenvalues). A plausibility limit, far above any aircraft.
+pub const MAX_MAGNITUDE: f64 = 1e12;
+
+/// The smallest value a positive quantity (mass, moments of inertia,
+/// `S`, `b`, `c`, density, speed) may have; below it its reciprocal
+/// overflows the linearization.
+pub const MIN_POSITIVE: f64 = 1e-9;
+
+/// The largest magnitude of a nondimensional coefficient, derivative or
+/// gain (per rad): a plausibility limit, far above any aircraft's.
+pub const MAX_DERIVATIVE: f64 = 1e20;
+
+/// What kind of number a plausibility check is for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Plausible {
+    /// A positive physical quantity: `MIN_POSITIVE <= x <= MAX_MAGNITUDE`
+    /// (non-positive values are left to the model's own validation).
+    Positive,
+    /// A signed physical quantity: `|x| <= MAX_MAGNITUDE`.
+    Signed,
+    /// A nondimensional coefficient or derivative: `|x| <= MAX_DERIVATIVE`.
+    Coefficient,
+}
+
+/// `None` when the finite number `x` lies in the plausible range of its
+/// kind, else the reason (`out of range: ...`) naming the range. Used by
+/// the aircraft loaders.
+pub fn implausible(x: f64, kind: Plausible) -> Option<String> {
+    let ok = match kind {
+        Plausible::Positive => x <= 0.0 || (MIN_POSITIVE..=MAX_MAGNITUDE).contains(&x),
+        Plausible::Signed => x.abs() <= MAX_MAGNITUDE,
+        Plausible::Coefficient => x.abs() <= MAX_DERIVATIVE,
+    };
+    if ok {
+        return None;
+    }
+    let x = if (1e-4..1e15).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    };
+    Some(match kind {
+        Plausible::Positive => format!(
+            "out of range: {x} is outside the plausible range [{MIN_POSITIVE:e}, {MAX_MAGNITUDE:e}] (beyond it the linearization overflows)"
+        ),
+        Plausible::Signed => format!(
+            "out of range: |{x}| is above the plausible limit {MAX_MAGNITUDE:e} (beyond it the linearization overflows)"
+        ),
+        Plausible::Coefficient => format!(
+            "out of range: |{x}| is above the plausible limit {MAX_DERIVATIVE:e} of a nondimensional coefficient or derivative"
+        ),
+    })
+}
+
 /// The keys of `[mass]`, all required: `m` (kg), `Jx`, `Jy`, `Jz`, `Jxz`
 /// (kg m^2).
 pub const MASS_KEYS: [&str; 5] = ["m", "Jx", "Jy", "Jz", "Jxz"];
@@ -757,6 +814,43 @@ impl Walker<'_> {
         for (n, a) in [("beta", &beta), ("phi", &phi), ("psi", &psi)] {
             if let Some((_, k)) = a {
                 given.push((n, k.clone()));
+            }
+        }
+
+        // plausibility limits (finite values whose products overflow)
+        {
+            use Plausible::{Coefficient, Positive, Signed};
+            let mut checks: Vec<(&str, String, f64, Plausible)> = vec![
+                ("mass", "m".into(), m, Positive),
+                ("mass", "Jx".into(), jx, Positive),
+                ("mass", "Jy".into(), jy, Positive),
+                ("mass", "Jz".into(), jz, Positive),
+                ("mass", "Jxz".into(), jxz, Signed),
+                ("geometry", "S".into(), s, Positive),
+                ("geometry", "b".into(), b, Positive),
+                ("geometry", "c".into(), c, Positive),
+                ("reference", "speed".into(), speed, Positive),
+                ("reference", "rho".into(), rho, Positive),
+                ("reference", "g".into(), g, Signed),
+                ("reference", "p".into(), p, Signed),
+                ("reference", "q".into(), q, Signed),
+                ("reference", "r".into(), r, Signed),
+                ("reference", alpha_key.clone(), alpha, Signed),
+                ("reference", theta_key.clone(), theta, Signed),
+            ];
+            for (x, k) in [&beta, &phi, &psi].into_iter().flatten() {
+                checks.push(("reference", k.clone(), *x, Signed));
+            }
+            for i in 0..N_COEFFICIENTS {
+                for j in 0..N_ARGUMENTS {
+                    let name = DerivativeTable::name_of(i, j);
+                    checks.push(("derivatives", name, table.values[(i, j)], Coefficient));
+                }
+            }
+            for (t, k, x, kind) in checks {
+                if let Some(why) = implausible(x, kind) {
+                    return Err(self.err_at(t, &k, format!("`{k}` {} is {why}", where_(t))));
+                }
             }
         }
 

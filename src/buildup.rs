@@ -130,6 +130,7 @@
 //! `*` or `^` are quoted in TOML.
 
 use crate::aerodynamics::{Actions, AeroModel, AirData, N_CONTROLS};
+use crate::aircraft_file::{implausible, Plausible};
 use crate::atmosphere;
 use crate::equations::{InputVector, RigidAircraft};
 use crate::error::{Error, Result};
@@ -1390,7 +1391,28 @@ impl<'t> Section<'t> {
         if !x.is_finite() {
             return Err(self.err(k, format!("must be finite, got {x}")));
         }
+        if let Some(why) = implausible(x, Plausible::Signed) {
+            return Err(self.err(k, why));
+        }
         Ok(x)
+    }
+
+    /// [`Section::req_f64`] of a positive quantity, with its plausible range.
+    fn req_positive(&mut self, k: &str) -> Result<f64> {
+        let x = self.req_f64(k)?;
+        match implausible(x, Plausible::Positive) {
+            Some(why) => Err(self.err(k, why)),
+            None => Ok(x),
+        }
+    }
+
+    /// [`Section::opt_f64`] of a nondimensional coefficient.
+    fn opt_coefficient(&mut self, k: &str) -> Result<Option<f64>> {
+        let x = self.opt_f64(k)?;
+        match x.and_then(|x| implausible(x, Plausible::Coefficient)) {
+            Some(why) => Err(self.err(k, why)),
+            None => Ok(x),
+        }
     }
 
     fn opt_f64(&mut self, k: &str) -> Result<Option<f64>> {
@@ -1557,8 +1579,8 @@ mod file {
         for (i, key) in ["CL", "CD", "CY", "Cl", "Cm", "Cn"].iter().enumerate() {
             if let Some(mut s) = aero.opt_section(key)? {
                 if *key == "CD" {
-                    drag.cd0 = s.opt_f64("CD0")?.unwrap_or(0.0);
-                    drag.k = s.opt_f64("k")?.unwrap_or(0.0);
+                    drag.cd0 = s.opt_coefficient("CD0")?.unwrap_or(0.0);
+                    drag.k = s.opt_coefficient("k")?.unwrap_or(0.0);
                 }
                 coefs[i] = parse_coefficient(s)?;
             }
@@ -1593,10 +1615,10 @@ mod file {
     }
 
     fn parse_mass(mut s: Section) -> Result<MassProperties> {
-        let m = s.req_f64("m")?;
-        let jx = s.req_f64("Jx")?;
-        let jy = s.req_f64("Jy")?;
-        let jz = s.req_f64("Jz")?;
+        let m = s.req_positive("m")?;
+        let jx = s.req_positive("Jx")?;
+        let jy = s.req_positive("Jy")?;
+        let jz = s.req_positive("Jz")?;
         let jxz = s.opt_f64("Jxz")?.unwrap_or(0.0);
         let prefix = s.prefix.clone();
         s.finish()?;
@@ -1611,9 +1633,9 @@ mod file {
 
     fn parse_geometry(mut s: Section) -> Result<Geometry> {
         let g = Geometry {
-            s: s.req_f64("S")?,
-            b: s.req_f64("b")?,
-            c: s.req_f64("c")?,
+            s: s.req_positive("S")?,
+            b: s.req_positive("b")?,
+            c: s.req_positive("c")?,
         };
         let prefix = s.prefix.clone();
         s.finish()?;
@@ -1643,6 +1665,12 @@ mod file {
     fn parse_thrust(mut s: Section) -> Result<Thrust> {
         let tmax = s.req_f64("Tmax")?;
         let n = s.opt_f64("density_exponent")?.unwrap_or(1.0);
+        if n.abs() > 10.0 {
+            return Err(s.err(
+                "density_exponent",
+                format!("out of range: |{n}| is above the plausible limit 10 of the exponent of (rho/1.225)^n"),
+            ));
+        }
         let dir = vec3(&mut s, "direction")?.unwrap_or_else(Vector3::x);
         let norm = dir.norm();
         if norm == 0.0 {
@@ -1801,6 +1829,9 @@ mod file {
                 }
             })?;
             let gain = s.number(&k, &v)? * scale;
+            if let Some(why) = implausible(gain, Plausible::Coefficient) {
+                return Err(s.err(&k, format!("{why} (the gain per rad)")));
+            }
             if let Some((_, other)) = seen.iter().find(|(f, _)| *f == factors) {
                 return Err(s.err(&k, format!("the same term as `{other}`")));
             }
@@ -1813,6 +1844,16 @@ mod file {
         }
         s.finish()?;
         Ok(Coefficient { terms })
+    }
+
+    /// Table values are coefficients: each within the plausible range.
+    fn table_values_plausible(s: &Section, values: &[f64]) -> Result<()> {
+        for x in values {
+            if let Some(why) = implausible(*x, Plausible::Coefficient) {
+                return Err(s.err("values", why));
+            }
+        }
+        Ok(())
     }
 
     fn parse_table(mut s: Section) -> Result<Term> {
@@ -1887,6 +1928,7 @@ mod file {
         let name = s.prefix.clone();
         let table = if args.len() == 1 {
             let vals = s.array_f64("values", &values_v)?;
+            table_values_plausible(&s, &vals)?;
             Table::One(Table1::new(name, args[0], axes.remove(0), vals, policy)?)
         } else {
             let rows = match &values_v {
@@ -1913,6 +1955,7 @@ mod file {
             let mut vals = Vec::with_capacity(rows.len() * ny);
             for r in rows {
                 let row = s.array_f64("values", r)?;
+                table_values_plausible(&s, &row)?;
                 if row.len() != ny {
                     return Err(s.err(
                         "values",

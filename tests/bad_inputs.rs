@@ -524,6 +524,53 @@ fn derivative_cases() -> Vec<FileCase> {
             words,
         ));
     }
+    // finite but out of range: these made `linearize` loop for ever (a
+    // non-finite matrix in the eigenvalue solver) before the loaders had
+    // plausibility limits
+    for (name, section, key, new, shown, limit) in [
+        (
+            "huge_derivative",
+            "derivatives",
+            "Cm_q",
+            "Cm_q = -1e308",
+            "`Cm_q`",
+            "plausible limit 1e20",
+        ),
+        (
+            "huge_span",
+            "geometry",
+            "b",
+            "b = 1e300",
+            "`b`",
+            "plausible",
+        ),
+        (
+            "huge_g",
+            "reference",
+            "g",
+            "g = 1e300",
+            "`g`",
+            "plausible limit 1e12",
+        ),
+        (
+            "tiny_chord",
+            "geometry",
+            "c",
+            "c = 1e-300",
+            "`c`",
+            "plausible range",
+        ),
+    ] {
+        let text = with_line(NAVION_TOML, section, key, new);
+        v.push(file_case(
+            name,
+            t,
+            text.clone(),
+            shown,
+            Some(line_of(&text, new)),
+            &["out of range", limit],
+        ));
+    }
     // Jxz^2 >= Jx Jz: 1420.9 * 4786.0 = 6.8e6 < 2700^2
     let text = with_line(NAVION_TOML, "mass", "Jxz", "Jxz = 2700.0");
     v.push(file_case(
@@ -710,6 +757,35 @@ fn nonlinear_cases() -> Vec<FileCase> {
             shown,
             Some(line_of(&text, new)),
             &["positive"],
+        ));
+    }
+    // finite but out of range (b = 1e300 made `sweep` loop for ever)
+    for (name, section, key, new, shown) in [
+        ("nl_huge_span", "geometry", "b", "b = 1e300", "`geometry.b`"),
+        ("nl_tiny_mass", "mass", "m", "m = 1e-300", "`mass.m`"),
+        (
+            "nl_huge_gain",
+            "aero.CL",
+            "alpha",
+            "alpha = 1e300",
+            "`aero.CL.alpha`",
+        ),
+        (
+            "nl_huge_cd0",
+            "aero.CD",
+            "CD0",
+            "CD0 = 1e21",
+            "`aero.CD.CD0`",
+        ),
+    ] {
+        let text = with_line(TRAINER, section, key, new);
+        v.push(file_case(
+            name,
+            n,
+            text.clone(),
+            shown,
+            Some(line_of(&text, new)),
+            &["out of range", "plausible"],
         ));
     }
     // Jx Jz = 1285 * 2667 = 3.43e6 < 2000^2
