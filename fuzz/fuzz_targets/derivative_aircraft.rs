@@ -48,7 +48,9 @@ fuzz_target!(|data: &[u8]| {
                 &ac.reference.x0(),
                 &nalgebra::SVector::zeros(),
             ) {
-                let _ = lin;
+                // the eigenvalues of A must come back (a non-finite A once
+                // made the solver loop for ever: Cm_q = -1e308)
+                let _ = flightlin::eigen::eigenvalues(&lin.a);
             }
         }
         Err(flightlin::Error::File { path, reason }) => {

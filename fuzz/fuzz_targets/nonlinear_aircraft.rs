@@ -47,6 +47,7 @@ fuzz_target!(|data: &[u8]| {
                 if let Ok(lin) = t.linearize(&ac) {
                     assert!(lin.a.iter().all(|x| x.is_finite()), "NaN in A: {lin:?}");
                     assert!(lin.b.iter().all(|x| x.is_finite()), "NaN in B: {lin:?}");
+                    let _ = flightlin::eigen::eigenvalues(&lin.a);
                 }
             }
         }
