@@ -2,6 +2,10 @@
 
 use nalgebra::{DMatrix, SMatrix};
 
+/// Largest number of QR iterations of the Schur form before the eigenvalue
+/// solve gives up (nalgebra's own default is unbounded).
+pub const MAX_QR_ITERATIONS: usize = 10_000;
+
 /// Eigenvalues of a real square matrix as `(re, im)` pairs (1/s for a state
 /// matrix), each complex pair as exact conjugates, sorted by real part then
 /// imaginary part. Computed from nalgebra's real Schur form.
@@ -11,7 +15,14 @@ use nalgebra::{DMatrix, SMatrix};
 /// deflated first, so that repeated structural zeros (which form Jordan
 /// blocks and would be computed as `+-1e-7` noise) are reported as exact
 /// zeros.
+///
+/// A matrix with a non-finite entry, or one on which the QR iteration does
+/// not converge within [`MAX_QR_ITERATIONS`], gives `N` NaN pairs instead of
+/// looping: the callers' checks then name the non-finite result.
 pub fn eigenvalues<const N: usize>(a: &SMatrix<f64, N, N>) -> Vec<(f64, f64)> {
+    if a.iter().any(|x| !x.is_finite()) {
+        return vec![(f64::NAN, f64::NAN); N];
+    }
     let mut keep: Vec<usize> = (0..N).collect();
     let mut zeros = 0;
     loop {
@@ -30,8 +41,13 @@ pub fn eigenvalues<const N: usize>(a: &SMatrix<f64, N, N>) -> Vec<(f64, f64)> {
     let mut v: Vec<(f64, f64)> = vec![(0.0, 0.0); zeros];
     if n > 0 {
         let d = DMatrix::from_fn(n, n, |i, j| a[(keep[i], keep[j])]);
-        let ev = d.complex_eigenvalues();
-        v.extend(ev.iter().map(|c| (c.re, c.im)));
+        match d.try_schur(f64::EPSILON, MAX_QR_ITERATIONS) {
+            Some(schur) => {
+                let ev = schur.complex_eigenvalues();
+                v.extend(ev.iter().map(|c| (c.re, c.im)));
+            }
+            None => return vec![(f64::NAN, f64::NAN); N],
+        }
     }
     conjugate_pairs(v)
 }

@@ -207,6 +207,10 @@ impl<const NX: usize, const NU: usize> Linearization<NX, NU> {
         u: SMatrix<f64, NX, NU>,
     ) -> Result<Self> {
         let (a, b) = state_space(&m, &k, &u)?;
+        check_finite("K", &k)?;
+        check_finite("U", &u)?;
+        check_finite("A", &a)?;
+        check_finite("B", &b)?;
         Ok(Self {
             states,
             inputs,
@@ -217,6 +221,27 @@ impl<const NX: usize, const NU: usize> Linearization<NX, NU> {
             b,
         })
     }
+}
+
+/// Refuse a matrix of a linearization with a non-finite entry (NaN from a
+/// model evaluated outside its domain, or an overflow from enormous
+/// parameters), naming the matrix and the first such entry.
+fn check_finite<const R: usize, const C: usize>(name: &str, x: &SMatrix<f64, R, C>) -> Result<()> {
+    if x.iter().all(|v| v.is_finite()) {
+        return Ok(());
+    }
+    for i in 0..R {
+        for j in 0..C {
+            if !x[(i, j)].is_finite() {
+                return Err(Error::OutOfRange {
+                    field: format!("{name}[{i}][{j}]"),
+                    value: x[(i, j)],
+                    reason: "the linearization has a non-finite entry (a model evaluated outside its domain, or parameters so large that the arithmetic overflows)".into(),
+                });
+            }
+        }
+    }
+    Ok(())
 }
 
 /// The reference state derivative `x0'` at which a rigid aircraft is
@@ -425,6 +450,9 @@ pub fn linearize_rigid_fast<A: AeroModel>(
             b[(i, c)] = *v;
         }
     }
+    // a non-finite entry of M, K or U propagates into A or B
+    check_finite("A", &a)?;
+    check_finite("B", &b)?;
     Ok(Linearization {
         states: crate::equations::state::NAMES,
         inputs: crate::equations::input::NAMES,

@@ -157,18 +157,28 @@ pub struct SweepPoint {
 /// allocation: balancing by powers of two, reduction to Hessenberg form by
 /// stabilized elimination and the Francis double-shift QR iteration, all on
 /// a 4x4 array on the stack (EISPACK `balanc`, `elmhes`, `hqr`). A matrix
-/// with a non-finite entry, or one on which the iteration does not converge,
-/// falls back to nalgebra's Schur form.
+/// on which the iteration does not converge falls back to nalgebra's Schur
+/// form (at most [`crate::eigen::MAX_QR_ITERATIONS`] iterations); a matrix
+/// with a non-finite entry, or one on which neither converges, gives NaN
+/// pairs (the sweep then records the point as failed).
 pub fn eigenvalues4(a: &Matrix4<f64>) -> [(f64, f64); 4] {
-    if let Some(v) = a.iter().all(|x| x.is_finite()).then(|| hqr4(a)).flatten() {
+    if a.iter().any(|x| !x.is_finite()) {
+        return [(f64::NAN, f64::NAN); 4];
+    }
+    if let Some(v) = hqr4(a) {
         return conjugate4(v);
     }
-    let ev = a.complex_eigenvalues();
-    let mut v = [(0.0, 0.0); 4];
-    for (k, c) in ev.iter().enumerate() {
-        v[k] = (c.re, c.im);
+    match a.try_schur(f64::EPSILON, crate::eigen::MAX_QR_ITERATIONS) {
+        Some(schur) => {
+            let ev = schur.complex_eigenvalues();
+            let mut v = [(0.0, 0.0); 4];
+            for (k, c) in ev.iter().enumerate() {
+                v[k] = (c.re, c.im);
+            }
+            conjugate4(v)
+        }
+        None => [(f64::NAN, f64::NAN); 4],
     }
-    conjugate4(v)
 }
 
 /// Balance (powers of two, exact), reduce to Hessenberg form and run the
@@ -506,6 +516,14 @@ pub fn sweep_point<A: AeroModel + ModelChecks>(
         lateral: eigenvalues4(&lat),
         point: t.point,
     };
+    let finite = |v: &[(f64, f64); 4]| v.iter().all(|(re, im)| re.is_finite() && im.is_finite());
+    if !finite(&p.longitudinal) || !finite(&p.lateral) {
+        return Err(Error::OutOfRange {
+            field: "eigenvalues".into(),
+            value: f64::NAN,
+            reason: "the eigenvalues of A could not be computed (a non-finite or enormous entry, or no convergence of the QR iteration)".into(),
+        });
+    }
     Ok((t, p))
 }
 

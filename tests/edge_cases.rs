@@ -116,3 +116,42 @@ fn pitch_at_ninety_degrees_is_the_euler_singularity_and_near_it_is_finite() {
         }
     }
 }
+
+#[test]
+fn a_non_finite_state_matrix_gives_nan_eigenvalues_without_looping() {
+    use flightlin::eigen::eigenvalues;
+    use flightlin::sweep::eigenvalues4;
+    let mut a = nalgebra::SMatrix::<f64, 5, 5>::identity();
+    a[(1, 2)] = f64::NAN;
+    let ev = eigenvalues(&a);
+    assert_eq!(ev.len(), 5);
+    assert!(ev.iter().all(|(re, im)| re.is_nan() && im.is_nan()));
+    let mut b = nalgebra::Matrix4::<f64>::identity();
+    b[(0, 3)] = f64::INFINITY;
+    assert!(eigenvalues4(&b).iter().all(|(re, _)| re.is_nan()));
+}
+
+#[test]
+fn enormous_derivatives_are_refused_by_name_not_looped_on() {
+    // a library caller can bypass the file loader's plausibility limits;
+    // the arithmetic then overflows, and the linearization must say so
+    for (name, value) in [("Cm_q", -1e308), ("CX_u", 1e308), ("Cn_r", -1e300)] {
+        let mut ac = default_aircraft().unwrap();
+        ac.derivatives.set(name, value).unwrap();
+        match linearize_report(&ac) {
+            Err(Error::OutOfRange { field, .. }) => {
+                assert!(
+                    field.starts_with('A') || field.starts_with('B') || field.starts_with('K'),
+                    "{name}: {field}"
+                )
+            }
+            Err(Error::SingularMass { .. } | Error::InvalidParameter { .. }) => {}
+            Ok(r) => {
+                // if it is computed at all, nothing in it may be NaN
+                let t = r.to_text();
+                assert!(!t.contains("NaN"), "{name}: {t}");
+            }
+            Err(e) => panic!("{name}: unexpected error {e}"),
+        }
+    }
+}
