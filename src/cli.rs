@@ -48,6 +48,9 @@ pub const EXIT_FAILURE: u8 = 1;
 pub const EXIT_INPUT: u8 = 2;
 /// Exit status of `verify` when a hand entry differs from the exact one.
 pub const EXIT_MISMATCH: u8 = 1;
+/// Exit status of a run stopped by SIGINT (Ctrl-C) before it finished: 128
+/// plus the signal number, as a shell reports it. No output file is left.
+pub const EXIT_INTERRUPTED: u8 = 130;
 
 /// `flightlin`: rigid-aircraft flight dynamics and exact dual-number
 /// linearization. Without a subcommand, linearizes the built-in default
@@ -228,6 +231,7 @@ pub fn exit_status(e: &Error) -> u8 {
         | Error::OutOfRange { .. }
         | Error::SingularMass { .. } => EXIT_INPUT,
         Error::Mismatch { .. } => EXIT_MISMATCH,
+        Error::Interrupted { .. } => EXIT_INTERRUPTED,
         _ => EXIT_FAILURE,
     }
 }

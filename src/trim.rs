@@ -1334,6 +1334,8 @@ pub fn trim<A: AeroModel + ModelChecks>(
     opts: &TrimOptions,
 ) -> Result<TrimResult> {
     cond.validate()?;
+    // the air data have no derivative at (or near) zero airspeed
+    ac.aero.check_airspeed(cond.airspeed)?;
     let start = opts.start.unwrap_or_default();
     let (built, par) = build(cond, ac.g, &start);
     let mut r = match built {
@@ -1406,6 +1408,9 @@ pub fn trim_general<A: AeroModel + ModelChecks, const N: usize>(
     opts: &TrimOptions,
 ) -> Result<TrimResult> {
     check_general(spec)?;
+    if !spec.free.contains(&TrimVariable::Airspeed) {
+        ac.aero.check_airspeed(spec.point.airspeed)?;
+    }
     let (setup, par) = general_setup(spec, opts);
     solve(ac, spec.altitude, &setup, &par, opts)
 }

@@ -155,3 +155,26 @@ fn enormous_derivatives_are_refused_by_name_not_looped_on() {
         }
     }
 }
+
+#[test]
+fn a_trim_at_or_near_zero_airspeed_names_the_airspeed() {
+    use flightlin::trim::{trim, FlightCondition, TrimOptions};
+    let ac = flightlin::buildup::load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/aircraft/trainer.toml"
+    ))
+    .unwrap();
+    for v in [1e-300, 1e-6, 5e-4] {
+        match trim(
+            &ac,
+            &FlightCondition::level(v, 1000.0),
+            &TrimOptions::default(),
+        ) {
+            Err(Error::OutOfRange { field, value, .. }) => {
+                assert!(field.contains("airspeed"), "{v}: {field}");
+                assert_eq!(value, v);
+            }
+            other => panic!("{v}: expected OutOfRange naming the airspeed, got {other:?}"),
+        }
+    }
+}

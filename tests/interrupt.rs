@@ -74,12 +74,8 @@ fn sigint_leaves_the_complete_output_or_none() {
         }
         code => {
             assert!(files.is_empty(), "interrupted, yet files remain: {files:?}");
-            // 130 once `cli::exit_status` maps Error::Interrupted to it; 1
-            // (a failure that is not the input's fault) until then
-            assert!(
-                code == Some(130) || code == Some(1),
-                "status {code:?}, stderr: {err}"
-            );
+            // 128 + SIGINT, as a shell reports an interrupted command
+            assert_eq!(code, Some(130), "stderr: {err}");
             assert!(err.contains("interrupted (SIGINT)"), "{err}");
             assert!(err.contains("big.csv"), "{err}");
             assert!(o.stdout.is_empty());

@@ -386,3 +386,60 @@ fn pole_map_of_the_twelve_state_model() {
         let _ = std::fs::copy(d.join("poles12.png"), Path::new(&keep).join("poles12.png"));
     }
 }
+
+#[test]
+fn plot_poles_of_the_twelve_state_model_from_the_command_line() {
+    let d = dir("cli-poles-twelve");
+    let trainer = concat!(env!("CARGO_MANIFEST_DIR"), "/aircraft/trainer.toml");
+    let navion = concat!(env!("CARGO_MANIFEST_DIR"), "/aircraft/navion.toml");
+    let run = |args: &[&str]| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_flightlin"))
+            .args(args)
+            .current_dir(&d)
+            .output()
+            .unwrap()
+    };
+    let o = run(&[
+        "plot",
+        "poles",
+        trainer,
+        "--speed",
+        "60",
+        "--altitude",
+        "1000",
+        "--twelve-state",
+        "-o",
+        "p12.svg",
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    check_svg(&d.join("p12.svg"), "poles of the 12-state model");
+    let s = std::fs::read_to_string(d.join("p12.svg")).unwrap();
+    for label in [
+        "height",
+        "heading",
+        "north position",
+        "east position",
+        "phugoid",
+    ] {
+        assert!(s.contains(label), "label {label} missing");
+    }
+    // a derivative aircraft has no 12-state model; condition options need it
+    for args in [
+        vec!["plot", "poles", navion, "--twelve-state", "-o", "bad1.svg"],
+        vec!["plot", "poles", navion, "--speed", "50", "-o", "bad2.svg"],
+    ] {
+        let o = run(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            err.contains("--twelve-state") || err.contains("--speed"),
+            "{err}"
+        );
+    }
+    assert_eq!(entries(&d), ["p12.svg"]);
+}

@@ -354,6 +354,10 @@ pub struct PolesArgs {
     /// File, output path and title.
     #[command(flatten)]
     pub common: PlotCommon,
+    /// The flight condition, for the 12-state model of a nonlinear aircraft
+    /// (`--speed V --altitude H ... --twelve-state`).
+    #[command(flatten)]
+    pub flight: crate::cli::flight::FlightArgs,
 }
 
 /// The time shape of the input of `flightlin plot response`.
@@ -555,6 +559,44 @@ fn mode_names(modes: &[Mode]) -> String {
 
 fn plot_poles(a: &PolesArgs) -> PlotResult<String> {
     let target = plot_target(&a.common.output)?;
+    if a.flight.twelve_state {
+        let file = a
+            .common
+            .file
+            .as_ref()
+            .filter(|f| crate::cli::flight::is_nonlinear_file(f))
+            .ok_or_else(|| {
+                invalid(
+                    "--twelve-state",
+                    "the 12-state model needs a nonlinear (build-up) aircraft file, e.g. aircraft/trainer.toml",
+                )
+            })?;
+        let ac = crate::cli::flight::load_nonlinear(file)?;
+        let r = crate::cli::modes::twelve_state_report(&ac, &a.flight.condition()?)?;
+        let title = a.common.title.clone().unwrap_or_else(|| {
+            format!(
+                "{}: poles of the 12-state model ({})",
+                r.aircraft, r.condition
+            )
+        });
+        let p = written(plot_pole_map(
+            &target,
+            &title,
+            &[
+                ("longitudinal", &r.modes.longitudinal),
+                ("lateral", &r.modes.lateral),
+                ("position (neutral)", &r.modes.position),
+            ],
+        ))?;
+        return Ok(format!("{}\n", p.display()));
+    }
+    if a.flight.any() {
+        return Err(invalid(
+            "--speed",
+            "flight-condition options of `plot poles` apply to the 12-state model only: add --twelve-state and give a nonlinear aircraft file",
+        )
+        .into());
+    }
     let (ac, _) = load_or_default(&a.common.file)?;
     let (lon, lat) = decoupled_modes(&ac)?;
     let title = a
