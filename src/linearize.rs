@@ -223,25 +223,48 @@ impl<const NX: usize, const NU: usize> Linearization<NX, NU> {
     }
 }
 
+/// Whether every entry is finite, without branches: `v * 0` is 0 for a
+/// finite `v` and NaN for an infinity or a NaN, and eight independent
+/// partial sums keep it vectorizable (it is on the hot path of the sweep).
+#[inline]
+fn all_finite(x: &[f64]) -> bool {
+    let mut acc = [0.0f64; 8];
+    let mut it = x.chunks_exact(8);
+    for c in &mut it {
+        for k in 0..8 {
+            acc[k] += c[k] * 0.0;
+        }
+    }
+    let mut tail = 0.0;
+    for v in it.remainder() {
+        tail += v * 0.0;
+    }
+    acc.iter().sum::<f64>() + tail == 0.0
+}
+
 /// Refuse a matrix of a linearization with a non-finite entry (NaN from a
 /// model evaluated outside its domain, or an overflow from enormous
 /// parameters), naming the matrix and the first such entry.
+#[inline]
 fn check_finite<const R: usize, const C: usize>(name: &str, x: &SMatrix<f64, R, C>) -> Result<()> {
-    if x.iter().all(|v| v.is_finite()) {
-        return Ok(());
+    if all_finite(x.as_slice()) {
+        Ok(())
+    } else {
+        Err(non_finite(name, x.as_slice(), R))
     }
-    for i in 0..R {
-        for j in 0..C {
-            if !x[(i, j)].is_finite() {
-                return Err(Error::OutOfRange {
-                    field: format!("{name}[{i}][{j}]"),
-                    value: x[(i, j)],
-                    reason: "the linearization has a non-finite entry (a model evaluated outside its domain, or parameters so large that the arithmetic overflows)".into(),
-                });
-            }
-        }
+}
+
+#[cold]
+fn non_finite(name: &str, column_major: &[f64], rows: usize) -> Error {
+    let k = column_major
+        .iter()
+        .position(|v| !v.is_finite())
+        .unwrap_or(0);
+    Error::OutOfRange {
+        field: format!("{name}[{}][{}]", k % rows, k / rows),
+        value: column_major.get(k).copied().unwrap_or(f64::NAN),
+        reason: "the linearization has a non-finite entry (a model evaluated outside its domain, or parameters so large that the arithmetic overflows)".into(),
     }
-    Ok(())
 }
 
 /// The reference state derivative `x0'` at which a rigid aircraft is
