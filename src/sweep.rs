@@ -587,7 +587,13 @@ pub fn sweep_row<A: AeroModel + ModelChecks>(
 
 /// The chains `[k0, k1)` of a row of `n` altitudes.
 fn segments(n: usize) -> impl Iterator<Item = (usize, usize)> {
-    (0..n.div_ceil(CHAIN_LENGTH)).map(move |s| (s * CHAIN_LENGTH, ((s + 1) * CHAIN_LENGTH).min(n)))
+    (0..n.div_ceil(CHAIN_LENGTH)).map(move |s| segment(s, n))
+}
+
+/// Chain `s` of a row of `n` altitudes: `[k0, k1)`.
+fn segment(s: usize, n: usize) -> (usize, usize) {
+    let k0 = s * CHAIN_LENGTH;
+    (k0, (k0 + CHAIN_LENGTH).min(n))
 }
 
 /// Sweep the grid `speeds x altitudes` in row-major order (speed outer,
@@ -623,8 +629,7 @@ where
             .into_par_iter()
             .map(|i| {
                 let (row, s) = (i / per_row, i % per_row);
-                let k0 = s * CHAIN_LENGTH;
-                let k1 = (k0 + CHAIN_LENGTH).min(altitudes.count);
+                let (k0, k1) = segment(s, altitudes.count);
                 sweep_segment(ac, speeds.value(row), altitudes, k0, k1, warm)
             })
             .collect();
