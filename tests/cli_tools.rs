@@ -5,6 +5,7 @@
 //! values are exit status 2 naming the option, and a plot that cannot be
 //! written is exit status 1 and leaves no file.
 
+mod common;
 use flightlin::export::{parse_csv, parse_markdown, parse_matlab, parse_python, ParsedMatrix};
 use nalgebra::DMatrix;
 use std::collections::BTreeMap;
@@ -407,14 +408,6 @@ fn latex_matrices(text: &str) -> Vec<DMatrix<f64>> {
     out
 }
 
-fn python_with_control() -> bool {
-    Command::new("python3")
-        .args(["-c", "import numpy, control"])
-        .output()
-        .map(|o| o.status.success())
-        .unwrap_or(false)
-}
-
 #[test]
 fn matlab_and_python_scripts_parse_and_build_the_models() {
     let want = report_matrices();
@@ -457,7 +450,7 @@ fn matlab_and_python_scripts_parse_and_build_the_models() {
         );
     }
 
-    if !python_with_control() {
+    if !common::python_with_control() {
         eprintln!("note: python3 with numpy and control not available; the script was checked by parsing only");
         return;
     }

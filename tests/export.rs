@@ -5,6 +5,7 @@
 //! installed (checked at run time; skipped with a note otherwise), and the
 //! matrices and names the `ss` objects hold are compared bit for bit.
 
+mod common;
 use flightlin::aircraft_file::default_aircraft;
 use flightlin::chapter::{project_lateral, project_longitudinal, ChapterScaling};
 use flightlin::export::*;
@@ -287,14 +288,6 @@ fn bad_names_are_refused_and_formats_named() {
     }
 }
 
-fn python_with_control() -> bool {
-    Command::new("python3")
-        .args(["-c", "import numpy, control"])
-        .output()
-        .map(|o| o.status.success())
-        .unwrap_or(false)
-}
-
 #[test]
 fn python_script_round_trips_and_runs() {
     let m = models();
@@ -314,7 +307,7 @@ fn python_script_round_trips_and_runs() {
     assert!(text.contains("inputs=['u,1', 'u \"2\"'],"));
     check_all(&m, &parse_python(&text).unwrap(), false, "python (parsed)");
 
-    if !python_with_control() {
+    if !common::python_with_control() {
         eprintln!("note: python3 with numpy and control not available; the Python export was checked by parsing only");
         return;
     }

@@ -1,5 +1,6 @@
 //! Shared proptest strategies: random aircraft, references and derivative
-//! tables. Used by every property-test file (`mod common;`).
+//! tables, used by every property-test file (`mod common;`), and small
+//! helpers shared by the CLI and export tests.
 #![allow(dead_code)]
 
 use flightlin::rigid_body::MassProperties;
@@ -176,4 +177,14 @@ pub fn navion_like() -> DerivativeAircraft {
         reference: Reference::symmetric(53.64, 0.04, 0.06, 0.05, 1.225, 9.80665),
         derivatives: t,
     }
+}
+
+/// Whether `python3` can import numpy and python-control (the export tests
+/// run the generated Python script only then).
+pub fn python_with_control() -> bool {
+    std::process::Command::new("python3")
+        .args(["-c", "import numpy, control"])
+        .output()
+        .map(|o| o.status.success())
+        .unwrap_or(false)
 }
