@@ -165,8 +165,13 @@ proptest! {
                 let si = s321_inv(&e).unwrap();
                 prop_assert!(si.iter().all(|x| x.is_finite()));
                 let back = s321(&e) * ed;
+                // backward error: the terms of S^-1 omega are of size
+                // |omega| / |cos theta| and may cancel in e' (e.g. the
+                // tan(theta) terms near the singularity), so the rounding
+                // of S (S^-1 omega) scales with |S^-1| |omega|, not |e'|
+                let tol = 1e-14 * (1.0 + 1.0 / c) * om.norm() + 1e-13 * ed.norm();
                 prop_assert!(
-                    (back - om).norm() <= 1e-13 * (om.norm() + ed.norm()),
+                    (back - om).norm() <= tol,
                     "S S^-1 omega = {back}, omega = {om}"
                 );
             }
