@@ -27,6 +27,7 @@ pub mod export;
 pub mod extract;
 pub mod gravity;
 pub mod handling;
+pub mod jet;
 pub mod kinematics;
 pub mod linearize;
 pub mod modes;

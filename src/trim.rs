@@ -81,6 +81,7 @@ use crate::equations::{
     residual, residual_with, row, InputVector, RigidAircraft, StateVector, N_STATES,
 };
 use crate::error::{Error, Result};
+use crate::jet::{ForwardDual, Jet64};
 use crate::kinematics::check_theta;
 use crate::linearize::{jacobian_of, linearize_aircraft, seed, values, Linearization};
 use crate::scalar::{lift, Scalar};
@@ -1043,7 +1044,13 @@ struct Solved<const N: usize> {
     by: Convergence,
 }
 
-/// Newton with backtracking, Levenberg-Marquardt as fallback.
+/// The largest number of unknowns for which the Newton iteration uses
+/// [`Jet64`] rather than `DualSVec64` (measured: the jet is faster for
+/// 1 to 4 directions, slower from 7; see `crate::jet`).
+const JET_MAX_UNKNOWNS: usize = 4;
+
+/// Newton with backtracking, Levenberg-Marquardt as fallback, with the
+/// Jacobian from the faster dual type for `N` unknowns.
 fn newton<A: AeroModel, const N: usize>(
     ac: &RigidAircraft<&A>,
     sc: &RowScale,
@@ -1052,10 +1059,27 @@ fn newton<A: AeroModel, const N: usize>(
     z0: SVector<f64, N>,
     opts: &TrimOptions,
 ) -> Result<Solved<N>> {
-    let pd = par.lifted::<DualSVec64<N>>();
+    if N <= JET_MAX_UNKNOWNS {
+        newton_with::<A, Jet64<N>, N>(ac, sc, setup, par, z0, opts)
+    } else {
+        newton_with::<A, DualSVec64<N>, N>(ac, sc, setup, par, z0, opts)
+    }
+}
+
+/// Newton with backtracking, Levenberg-Marquardt as fallback; the Jacobian
+/// from the dual type `J`.
+fn newton_with<A: AeroModel, J: ForwardDual<N>, const N: usize>(
+    ac: &RigidAircraft<&A>,
+    sc: &RowScale,
+    setup: &Setup<N>,
+    par: &Params<f64>,
+    z0: SVector<f64, N>,
+    opts: &TrimOptions,
+) -> Result<Solved<N>> {
+    let pd = par.lifted::<J>();
     let eval = |z: &SVector<f64, N>| {
-        let g = equations(ac, sc, setup, &pd, &seed(z));
-        (values(&g), jacobian_of(&g))
+        let g = equations(ac, sc, setup, &pd, &J::seed_vector(z));
+        (values(&g), J::jacobian(&g))
     };
     let norm2 = |f: &SVector<f64, N>| {
         let n = f.norm_squared();

@@ -1,0 +1,177 @@
+//! `Jet64<N>` (the dual number without `num-dual`'s optional derivative)
+//! against `num-dual`'s `DualSVec64<N>`, the second method: every
+//! arithmetic operation and elementary function on random operands, and
+//! whole residual Jacobians of random aircraft states. The two types use
+//! the same first-derivative formulas, so values and derivatives must agree
+//! exactly (up to the sign of a zero, which `==` ignores), except where an
+//! absent derivative (`None`) meets an infinite factor.
+
+mod common;
+
+use flightlin::buildup::load;
+use flightlin::equations::residual;
+use flightlin::jet::{jacobian_of as jet_jacobian, seed as jet_seed, Jet64};
+use flightlin::linearize::{jacobian_of as dual_jacobian, seed as dual_seed};
+use flightlin::scalar::Scalar;
+use flightlin::trim::{trim, FlightCondition, TrimOptions};
+use nalgebra::SVector;
+use num_dual::{Derivative, DualNum, DualSVec64};
+use proptest::prelude::*;
+
+const N: usize = 3;
+
+fn jet(re: f64, d: [f64; N]) -> Jet64<N> {
+    let mut j = Jet64::<N>::from_re(re);
+    j.eps.0 = SVector::from(d);
+    j
+}
+
+fn dual(re: f64, d: [f64; N]) -> DualSVec64<N> {
+    DualSVec64::new(re, Derivative::some(SVector::from(d)))
+}
+
+/// Value and derivatives of a jet and a dual agree bit for bit (NaN equal
+/// to NaN, -0 equal to 0).
+fn same(a: Jet64<N>, b: DualSVec64<N>) -> Result<(), TestCaseError> {
+    let eq = |x: f64, y: f64| x == y || (x.is_nan() && y.is_nan());
+    prop_assert!(eq(a.re, b.re), "value {} vs {}", a.re, b.re);
+    let db = match b.eps {
+        Derivative(Some(d)) => d,
+        Derivative(None) => SVector::zeros(),
+    };
+    for k in 0..N {
+        prop_assert!(eq(a.eps.0[k], db[k]), "d{} {} vs {}", k, a.eps.0[k], db[k]);
+    }
+    Ok(())
+}
+
+fn generic_ops<D: Scalar>(x: D, y: D, c: f64) -> Vec<D> {
+    let (s, co) = x.sin_cos();
+    let mut acc = x;
+    acc += y;
+    acc -= x * c;
+    acc *= y;
+    acc /= y + 3.0;
+    vec![
+        x + y,
+        x - y,
+        x * y,
+        x / y,
+        -x,
+        x * c,
+        x / c,
+        x + c,
+        x - c,
+        acc,
+        s,
+        co,
+        x.sin(),
+        x.cos(),
+        x.tan(),
+        x.atan2(y),
+        (x / (y.abs() + x.abs() + 1.0)).asin(),
+        (x / (y.abs() + x.abs() + 1.0)).acos(),
+        x.atan(),
+        x.abs().sqrt(),
+        x.abs().powf(c.abs() + 0.5),
+        x.powi(3),
+        x.powi(2),
+        x.recip(),
+        x.exp(),
+        x.abs().ln(),
+        x.tanh(),
+        x.abs().cbrt(),
+        x.mul_add(y, D::from(c)),
+        x.abs(),
+        x.signum(),
+    ]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(common::CASES))]
+
+    #[test]
+    fn every_operation_matches_dual_vec(
+        xr in -3.0f64..3.0, yr in 0.1f64..3.0, c in -2.0f64..2.0,
+        dx in prop::array::uniform3(-2.0f64..2.0),
+        dy in prop::array::uniform3(-2.0f64..2.0),
+        ysign in prop::bool::ANY,
+    ) {
+        let yr = if ysign { yr } else { -yr };
+        let a = generic_ops(jet(xr, dx), jet(yr, dy), c);
+        let b = generic_ops(dual(xr, dx), dual(yr, dy), c);
+        prop_assert_eq!(a.len(), b.len());
+        for (i, (ja, db)) in a.into_iter().zip(b).enumerate() {
+            same(ja, db).map_err(|e| TestCaseError::fail(format!("operation {i}: {e}")))?;
+        }
+    }
+
+    /// Whole residual Jacobians of the trainer at random states, inputs and
+    /// state derivatives: the jet and num-dual agree exactly.
+    #[test]
+    fn residual_jacobians_match_dual_vec(
+        u in 20.0f64..90.0, v in -10.0f64..10.0, w in -10.0f64..15.0,
+        rates in prop::array::uniform3(-1.0f64..1.0),
+        euler in prop::array::uniform3(-1.2f64..1.2),
+        ctl in prop::array::uniform4(-0.3f64..0.3),
+        xd in prop::array::uniform9(-2.0f64..2.0),
+    ) {
+        let ac = load(concat!(env!("CARGO_MANIFEST_DIR"), "/aircraft/trainer.toml")).unwrap();
+        let rigid = ac.at_density(1.1);
+        let x = SVector::<f64, 9>::from_column_slice(&[
+            u, v, w, rates[0], rates[1], rates[2], euler[0], euler[1], euler[2],
+        ]);
+        let uu = SVector::<f64, 4>::from(ctl);
+        let xdot = SVector::<f64, 9>::from(xd);
+        // seed x (9 directions)
+        let fj = residual(&rigid, &xdot.map(Jet64::<9>::from_re), &jet_seed(&x), &uu.map(Jet64::<9>::from_re));
+        let fd = residual(&rigid, &xdot.map(DualSVec64::<9>::from_re), &dual_seed(&x), &uu.map(DualSVec64::<9>::from_re));
+        prop_assert_eq!(jet_jacobian(&fj), dual_jacobian(&fd));
+        prop_assert_eq!(fj.map(|f| f.re), fd.map(|f| f.re));
+        // seed u (4 directions) and x' (9 directions)
+        let fj = residual(&rigid, &xdot.map(Jet64::<4>::from_re), &x.map(Jet64::<4>::from_re), &jet_seed(&uu));
+        let fd = residual(&rigid, &xdot.map(DualSVec64::<4>::from_re), &x.map(DualSVec64::<4>::from_re), &dual_seed(&uu));
+        prop_assert_eq!(jet_jacobian(&fj), dual_jacobian(&fd));
+        let fj = residual(&rigid, &jet_seed(&xdot), &x.map(Jet64::<9>::from_re), &uu.map(Jet64::<9>::from_re));
+        let fd = residual(&rigid, &dual_seed(&xdot), &x.map(DualSVec64::<9>::from_re), &uu.map(DualSVec64::<9>::from_re));
+        prop_assert_eq!(jet_jacobian(&fj), dual_jacobian(&fd));
+    }
+}
+
+/// A constant jet has zero derivatives; `variable` seeds one direction.
+#[test]
+fn seeding() {
+    let c = Jet64::<4>::from_re(2.5);
+    assert_eq!(c.re, 2.5);
+    assert_eq!(c.partials(), [0.0; 4]);
+    let v = Jet64::<4>::variable(-1.0, 2);
+    assert_eq!(v.partials(), [0.0, 0.0, 1.0, 0.0]);
+    // out of range seeds nothing
+    assert_eq!(Jet64::<4>::variable(1.0, 9).partials(), [0.0; 4]);
+    // d/dx (x^2 sin x) at x = 0.7, by hand: 2x sin x + x^2 cos x
+    let x = Jet64::<1>::variable(0.7, 0);
+    let y = x * x * x.sin();
+    let hand = 2.0 * 0.7 * 0.7f64.sin() + 0.49 * 0.7f64.cos();
+    assert!((y.partials()[0] - hand).abs() < 1e-15);
+}
+
+/// The trims the jet now drives (three unknowns) give the published W2
+/// values of `shared/bench/README.md` (agreeing between three tools to
+/// 1e-13).
+#[test]
+fn level_trim_with_jets_matches_the_published_values() {
+    let ac = load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/aircraft/trainer.toml"
+    ))
+    .unwrap();
+    let t = trim(
+        &ac,
+        &FlightCondition::level(60.0, 1000.0),
+        &TrimOptions::default(),
+    )
+    .unwrap();
+    assert!((t.alpha - 1.532827555808268e-02).abs() < 1e-13);
+    assert!((t.controls[1] - 2.736584991925854e-02).abs() < 1e-13);
+    assert!((t.controls[0] - 4.710302326921375e-01).abs() < 1e-13);
+}
