@@ -638,16 +638,57 @@ impl Term {
 }
 
 /// A coefficient as a sum of terms (nondimensional).
+///
+/// The terms are compiled, on construction, into a flat list of operations
+/// in the same order (constant terms summed apart, `gain * var` terms
+/// inline, the rest evaluated as terms), so that the evaluation does not
+/// walk the terms' vectors; the result is the same, operation for
+/// operation, as summing [`Term::eval`] over the terms.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Coefficient {
-    /// The terms.
-    pub terms: Vec<Term>,
+    terms: Vec<Term>,
+    ops: Vec<Op>,
+    constant: f64,
+    has_tables: bool,
+}
+
+/// One compiled operation of a [`Coefficient`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Op {
+    /// `s += vars[index] * gain`.
+    Linear(usize, f64),
+    /// `s += terms[k].eval(vars)`.
+    Term(usize),
 }
 
 impl Coefficient {
     /// A coefficient from its terms.
     pub fn new(terms: Vec<Term>) -> Self {
-        Self { terms }
+        let mut ops = Vec::with_capacity(terms.len());
+        let mut constant = 0.0;
+        for (k, t) in terms.iter().enumerate() {
+            if t.table.is_none() {
+                match t.factors.as_slice() {
+                    [] => {
+                        constant += t.gain;
+                        continue;
+                    }
+                    [(var, 1)] => {
+                        ops.push(Op::Linear(var.index(), t.gain));
+                        continue;
+                    }
+                    _ => {}
+                }
+            }
+            ops.push(Op::Term(k));
+        }
+        let has_tables = terms.iter().any(|t| t.table.is_some());
+        Self {
+            terms,
+            ops,
+            constant,
+            has_tables,
+        }
     }
 
     /// The coefficient `c0 + sum gain_i var_i`, the trainer's form.
@@ -657,33 +698,32 @@ impl Coefficient {
             terms.push(Term::constant(c0));
         }
         terms.extend(linear.iter().map(|&(v, g)| Term::linear(v, g)));
-        Self { terms }
+        Self::new(terms)
+    }
+
+    /// The terms, in the order of the file.
+    pub fn terms(&self) -> &[Term] {
+        &self.terms
+    }
+
+    /// Whether any term has a table factor.
+    pub fn has_tables(&self) -> bool {
+        self.has_tables
     }
 
     /// The value at the given variables.
     #[inline]
     pub fn eval<D: Scalar>(&self, vars: &[D; N_VARIABLES]) -> D {
-        let mut c = 0.0;
         let mut s = D::zero();
-        for t in &self.terms {
-            if t.table.is_none() {
-                match t.factors.as_slice() {
-                    [] => {
-                        c += t.gain;
-                        continue;
-                    }
-                    // the common linear term, accumulated in place (no
-                    // temporary dual)
-                    [(var, 1)] => {
-                        s += vars[var.index()] * t.gain;
-                        continue;
-                    }
-                    _ => {}
-                }
+        for op in &self.ops {
+            match *op {
+                // the common linear term, accumulated in place (no
+                // temporary dual)
+                Op::Linear(i, gain) => s += vars[i] * gain,
+                Op::Term(k) => s += self.terms[k].eval(vars),
             }
-            s += t.eval(vars);
         }
-        s + c
+        s + self.constant
     }
 
     fn tables(&self) -> impl Iterator<Item = &Table> {
@@ -837,6 +877,20 @@ impl BuildUp {
         ]
     }
 
+    /// Whether any coefficient has a table factor.
+    pub fn has_tables(&self) -> bool {
+        [
+            &self.lift,
+            &self.drag.extra,
+            &self.side,
+            &self.roll,
+            &self.pitch,
+            &self.yaw,
+        ]
+        .iter()
+        .any(|c| c.has_tables())
+    }
+
     fn all_tables(&self) -> impl Iterator<Item = &Table> {
         self.lift
             .tables()
@@ -858,7 +912,7 @@ impl BuildUp {
             ("Cm", &self.pitch),
             ("Cn", &self.yaw),
         ] {
-            for t in &c.terms {
+            for t in c.terms() {
                 t.validate(name)?;
             }
         }
@@ -1032,6 +1086,9 @@ impl ModelChecks for BuildUp {
 
     fn check_domain(&self, air: &AirData<f64>) -> Result<()> {
         check_air_data(&air.v)?;
+        if !self.has_tables() {
+            return Ok(());
+        }
         let st = self.state(air);
         for t in self.all_tables() {
             t.check(&st.values)?;
@@ -1040,6 +1097,9 @@ impl ModelChecks for BuildUp {
     }
 
     fn one_sided(&self, air: &AirData<f64>) -> Vec<String> {
+        if !self.has_tables() {
+            return Vec::new();
+        }
         let st = self.state(air);
         let mut out = Vec::new();
         for t in self.all_tables() {
@@ -1843,7 +1903,7 @@ mod file {
             });
         }
         s.finish()?;
-        Ok(Coefficient { terms })
+        Ok(Coefficient::new(terms))
     }
 
     /// Table values are coefficients: each within the plausible range.

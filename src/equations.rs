@@ -14,8 +14,8 @@
 //! (the alpha-dot and beta-dot derivatives).
 
 use crate::aerodynamics::{Actions, AeroModel, AirData, N_CONTROLS};
-use crate::gravity::gravity_body_p;
-use crate::kinematics::s321;
+use crate::gravity::gravity_body_trig;
+use crate::kinematics::{s321_times, EulerTrig};
 use crate::rigid_body::{rotational_inertia_p, translational_inertia_p, MassProperties};
 use crate::scalar::{lift, Scalar};
 use nalgebra::Matrix3;
@@ -191,7 +191,9 @@ pub fn residual_with<D: Scalar, F: FnOnce(&AirData<D>) -> Actions<D>>(
         rho,
     };
     let act = aero(&air);
-    let fg = gravity_body_p(weight, &s.euler);
+    // sines and cosines of phi and theta, once for gravity and kinematics
+    let trig = EulerTrig::of(&s.euler);
+    let fg = gravity_body_trig(weight, &trig);
     let ti = translational_inertia_p(m, &s.v, &s.omega, &sd.v);
     let ri = rotational_inertia_p(j, &s.omega, &sd.omega);
     let force = Vector3::new(
@@ -204,8 +206,7 @@ pub fn residual_with<D: Scalar, F: FnOnce(&AirData<D>) -> Actions<D>>(
         ri[1] - act.moment[1],
         ri[2] - act.moment[2],
     );
-    let sm = s321(&s.euler);
-    let se = crate::rigid_body::mat_vec(&sm, &sd.euler);
+    let se = s321_times(&trig, &sd.euler);
     let kin = Vector3::new(se[0] - s.omega[0], se[1] - s.omega[1], se[2] - s.omega[2]);
     let mut f = StateVector::zeros();
     f.fixed_rows_mut::<3>(row::X).copy_from(&force);

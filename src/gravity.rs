@@ -3,7 +3,7 @@
 //! Flat, non-rotating Earth with constant gravitational acceleration `g`
 //! (m/s^2) along the NED down axis: `f_g^N = (0, 0, m g)` (2.33).
 
-use crate::kinematics::{PHI, THETA};
+use crate::kinematics::EulerTrig;
 use crate::scalar::{lift, Scalar};
 use nalgebra::{Matrix3, Vector3};
 
@@ -20,9 +20,14 @@ pub fn gravity_body<D: Scalar>(mass: f64, g: f64, e: &Vector3<D>) -> Vector3<D> 
 /// (2.34) with the weight `m g` (N) itself a scalar, for derivatives with
 /// respect to the mass.
 pub fn gravity_body_p<D: Scalar>(weight: D, e: &Vector3<D>) -> Vector3<D> {
-    let (sf, cf) = e[PHI].sin_cos();
-    let (st, ct) = e[THETA].sin_cos();
-    Vector3::new(-st * weight, ct * sf * weight, ct * cf * weight)
+    gravity_body_trig(weight, &EulerTrig::of(e))
+}
+
+/// (2.34) from the weight `m g` (N) and the precomputed sines and cosines
+/// of the attitude (see [`EulerTrig`]).
+#[inline]
+pub fn gravity_body_trig<D: Scalar>(weight: D, t: &EulerTrig<D>) -> Vector3<D> {
+    Vector3::new(-t.st * weight, t.ct * t.sf * weight, t.ct * t.cf * weight)
 }
 
 /// The chapter's gravity-variation matrix of (2.63), `d f_g^B / d e` (N/rad):

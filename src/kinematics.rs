@@ -24,6 +24,45 @@ pub const PSI: usize = 2;
 /// treated as singular (`cos(pi/2)` is `6e-17` in floating point, not 0).
 pub const SINGULAR_COS_THETA: f64 = 1e-8;
 
+/// Sines and cosines of the bank and pitch angles, `(sin phi, cos phi,
+/// sin theta, cos theta)`: computed once per residual and shared by the
+/// kinematic rows (2.5) and gravity (2.34).
+#[derive(Debug, Clone, Copy)]
+pub struct EulerTrig<D> {
+    /// `sin(phi)`.
+    pub sf: D,
+    /// `cos(phi)`.
+    pub cf: D,
+    /// `sin(theta)`.
+    pub st: D,
+    /// `cos(theta)`.
+    pub ct: D,
+}
+
+impl<D: Scalar> EulerTrig<D> {
+    /// The trigonometric functions of `e = (phi, theta, psi)` (rad).
+    #[inline]
+    pub fn of(e: &Vector3<D>) -> Self {
+        let (sf, cf) = e[PHI].sin_cos();
+        let (st, ct) = e[THETA].sin_cos();
+        Self { sf, cf, st, ct }
+    }
+}
+
+/// `omega = S321(e) e'` (2.4) (rad/s, body axes) written out without the
+/// structural zeros and ones of (2.5): `p = phi' - sin(theta) psi'`,
+/// `q = cos(phi) theta' + cos(theta) sin(phi) psi'`, `r = -sin(phi) theta'
+/// + cos(theta) cos(phi) psi'`. The same operations, in the same order, as
+/// `S321(e) * e'` with the matrix of [`s321`].
+#[inline]
+pub fn s321_times<D: Scalar>(t: &EulerTrig<D>, ed: &Vector3<D>) -> Vector3<D> {
+    Vector3::new(
+        ed[PHI] + -t.st * ed[PSI],
+        t.cf * ed[THETA] + t.ct * t.sf * ed[PSI],
+        -t.sf * ed[THETA] + t.ct * t.cf * ed[PSI],
+    )
+}
+
 /// `S321(e)` of (2.5): the matrix that maps Euler-angle rates (rad/s) to the
 /// body angular velocity, `omega = S321(e) e'` (2.4):
 ///

@@ -964,6 +964,13 @@ fn solve_linear<const N: usize>(
     a: SMatrix<f64, N, N>,
     b: SVector<f64, N>,
 ) -> Option<SVector<f64, N>> {
+    if N == 3 {
+        let x = solve3(
+            &a.fixed_view::<3, 3>(0, 0).into_owned(),
+            &[b[0], b[1], b[2]],
+        )?;
+        return Some(SVector::from_fn(|i, _| x[i]));
+    }
     // Row-major copies on the stack: plain arrays index without the
     // overhead of nalgebra's (row, column) indexing.
     let mut m = [[0.0f64; N]; N];
@@ -1013,6 +1020,39 @@ fn solve_linear<const N: usize>(
         x[k] = acc / m[k][k];
     }
     Some(SVector::from_column_slice(&x))
+}
+
+/// Solve a 3x3 system in closed form, `x = adj(a) b / det(a)` (the
+/// level trims have three unknowns: about a third of the time of the
+/// elimination, whose divisions and pivot search are one long dependency
+/// chain). `None` when `|det a|` is below `1e-14` of the product of the row
+/// norms (Hadamard's bound, so the test does not depend on the scaling of
+/// the rows), or not finite.
+#[inline]
+fn solve3(a: &Matrix3<f64>, b: &[f64; 3]) -> Option<[f64; 3]> {
+    let m = |i: usize, j: usize| a[(i, j)];
+    // cofactors
+    let c00 = m(1, 1) * m(2, 2) - m(1, 2) * m(2, 1);
+    let c01 = m(1, 2) * m(2, 0) - m(1, 0) * m(2, 2);
+    let c02 = m(1, 0) * m(2, 1) - m(1, 1) * m(2, 0);
+    let c10 = m(0, 2) * m(2, 1) - m(0, 1) * m(2, 2);
+    let c11 = m(0, 0) * m(2, 2) - m(0, 2) * m(2, 0);
+    let c12 = m(0, 1) * m(2, 0) - m(0, 0) * m(2, 1);
+    let c20 = m(0, 1) * m(1, 2) - m(0, 2) * m(1, 1);
+    let c21 = m(0, 2) * m(1, 0) - m(0, 0) * m(1, 2);
+    let c22 = m(0, 0) * m(1, 1) - m(0, 1) * m(1, 0);
+    let det = m(0, 0) * c00 + m(0, 1) * c01 + m(0, 2) * c02;
+    let row = |i: usize| (m(i, 0) * m(i, 0) + m(i, 1) * m(i, 1) + m(i, 2) * m(i, 2)).sqrt();
+    let bound = row(0) * row(1) * row(2);
+    if !(bound.is_finite() && below(1e-14 * bound, det.abs())) {
+        return None;
+    }
+    let inv = 1.0 / det;
+    Some([
+        (c00 * b[0] + c10 * b[1] + c20 * b[2]) * inv,
+        (c01 * b[0] + c11 * b[1] + c21 * b[2]) * inv,
+        (c02 * b[0] + c12 * b[1] + c22 * b[2]) * inv,
+    ])
 }
 
 fn max_abs<const N: usize>(v: &SVector<f64, N>) -> f64 {

@@ -117,7 +117,7 @@ fn rich() -> NonlinearAircraft<BuildUp> {
 
 /// The gain of the term with exactly these factors and no table.
 fn gain(c: &Coefficient, factors: &[(Variable, u8)]) -> Option<f64> {
-    c.terms
+    c.terms()
         .iter()
         .find(|t| t.table.is_none() && t.factors == factors)
         .map(|t| t.gain)
@@ -196,9 +196,9 @@ fn trainer_file_has_exactly_the_bench_numbers() {
     }
     // and nothing else
     for p in ["CL", "CY", "Cl", "Cm", "Cn"] {
-        assert_eq!(coef(p).terms.len(), counted[p], "{p} has extra terms");
+        assert_eq!(coef(p).terms().len(), counted[p], "{p} has extra terms");
     }
-    assert!(m.drag.extra.terms.is_empty());
+    assert!(m.drag.extra.terms().is_empty());
     for (i, name) in ["dT", "de", "da", "dr"].iter().enumerate() {
         let lim = &j["limits"][name];
         assert_eq!(ac.limits.lower[i], num(&lim[0]));
@@ -506,12 +506,17 @@ fn rich_file_loads_with_its_conversions() {
         gain(&m.lift, &[(Variable::Alpha, 1), (Variable::De, 1)]),
         Some(0.2)
     );
-    assert_eq!(m.drag.extra.terms.len(), 2);
+    assert_eq!(m.drag.extra.terms().len(), 2);
     // de_deg limits in radians
     assert!((ac.limits.lower[1] + 25f64.to_radians()).abs() < 1e-15);
     assert!((ac.limits.upper[1] - 20f64.to_radians()).abs() < 1e-15);
     // alpha_deg breakpoints in radians
-    let t = m.lift.terms.iter().find_map(|t| t.table.as_ref()).unwrap();
+    let t = m
+        .lift
+        .terms()
+        .iter()
+        .find_map(|t| t.table.as_ref())
+        .unwrap();
     match t {
         Table::One(t) => assert!((t.x[3] - 12f64.to_radians()).abs() < 1e-15),
         _ => panic!("expected a 1-D table"),
