@@ -181,6 +181,27 @@ pub fn residual_with<D: Scalar, F: FnOnce(&AirData<D>) -> Actions<D>>(
     x: &StateVector<D>,
     u: &InputVector<D>,
 ) -> StateVector<D> {
+    let trig = EulerTrig::of(&Vector3::new(x[state::PHI], x[state::THETA], x[state::PSI]));
+    residual_with_trig(m, j, weight, rho, aero, xdot, x, u, &trig)
+}
+
+/// [`residual_with`] with the sines and cosines of the state's bank and
+/// pitch angles supplied by the caller (a trim that has computed them for
+/// the state itself passes them on). `trig` must be
+/// `EulerTrig::of(e)` of the state's `e`.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+pub fn residual_with_trig<D: Scalar, F: FnOnce(&AirData<D>) -> Actions<D>>(
+    m: D,
+    j: &Matrix3<D>,
+    weight: D,
+    rho: D,
+    aero: F,
+    xdot: &StateVector<D>,
+    x: &StateVector<D>,
+    u: &InputVector<D>,
+    trig: &EulerTrig<D>,
+) -> StateVector<D> {
     let s = State::from_vector(x);
     let sd = State::from_vector(xdot);
     let air = AirData {
@@ -192,8 +213,7 @@ pub fn residual_with<D: Scalar, F: FnOnce(&AirData<D>) -> Actions<D>>(
     };
     let act = aero(&air);
     // sines and cosines of phi and theta, once for gravity and kinematics
-    let trig = EulerTrig::of(&s.euler);
-    let fg = gravity_body_trig(weight, &trig);
+    let fg = gravity_body_trig(weight, trig);
     let ti = translational_inertia_p(m, &s.v, &s.omega, &sd.v);
     let ri = rotational_inertia_p(j, &s.omega, &sd.omega);
     let force = Vector3::new(
@@ -206,7 +226,7 @@ pub fn residual_with<D: Scalar, F: FnOnce(&AirData<D>) -> Actions<D>>(
         ri[1] - act.moment[1],
         ri[2] - act.moment[2],
     );
-    let se = s321_times(&trig, &sd.euler);
+    let se = s321_times(trig, &sd.euler);
     let kin = Vector3::new(se[0] - s.omega[0], se[1] - s.omega[1], se[2] - s.omega[2]);
     let mut f = StateVector::zeros();
     f.fixed_rows_mut::<3>(row::X).copy_from(&force);

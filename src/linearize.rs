@@ -227,7 +227,7 @@ impl<const NX: usize, const NU: usize> Linearization<NX, NU> {
 /// finite `v` and NaN for an infinity or a NaN, and eight independent
 /// partial sums keep it vectorizable (it is on the hot path of the sweep).
 #[inline]
-fn all_finite(x: &[f64]) -> bool {
+pub(crate) fn all_finite(x: &[f64]) -> bool {
     let mut acc = [0.0f64; 8];
     let mut it = x.chunks_exact(8);
     for c in &mut it {

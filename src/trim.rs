@@ -78,12 +78,12 @@ use crate::aerodynamics::{AeroModel, AirData, N_CONTROLS};
 use crate::atmosphere;
 use crate::buildup::{ModelChecks, NonlinearAircraft};
 use crate::equations::{
-    residual, residual_with, row, InputVector, RigidAircraft, StateVector, N_STATES,
+    residual, residual_with_trig, row, InputVector, RigidAircraft, StateVector, N_STATES,
 };
 use crate::error::{Error, Result};
 use crate::jet::{ForwardDual, Jet64};
-use crate::kinematics::check_theta;
-use crate::linearize::{jacobian_of, linearize_aircraft, seed, values, Linearization};
+use crate::kinematics::{check_theta, EulerTrig};
+use crate::linearize::{all_finite, jacobian_of, linearize_aircraft, seed, values, Linearization};
 use crate::scalar::{lift, Scalar};
 use crate::stability_derivatives::Reference;
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
@@ -190,10 +190,16 @@ impl<D: Scalar> TrimPoint<D> {
     /// `e' = (0, theta', psi')`) and the input `u`, with `omega = S321(e) e'`
     /// (2.4).
     pub fn state(&self) -> (StateVector<D>, StateVector<D>, InputVector<D>) {
+        self.state_with(&EulerTrig::of(&self.euler()))
+    }
+
+    /// [`TrimPoint::state`] with the sines and cosines of `phi` and
+    /// `theta` supplied (`EulerTrig::of(&self.euler())`).
+    #[inline]
+    fn state_with(&self, trig: &EulerTrig<D>) -> (StateVector<D>, StateVector<D>, InputVector<D>) {
         // omega = S321(e) (0, theta', psi'), (2.4)-(2.5), written out (a
         // nalgebra matrix-vector product of duals is ~20x slower).
-        let (sf, cf) = self.phi.sin_cos();
-        let (st, ct) = self.theta.sin_cos();
+        let (sf, cf, st, ct) = (trig.sf, trig.cf, trig.st, trig.ct);
         let (td, pd) = (self.theta_rate, self.turn_rate);
         let v = self.velocity();
         let c = &self.controls;
@@ -899,17 +905,19 @@ fn point_of<D: Scalar, const N: usize>(
 /// Climb rate `h' = U sin(theta) - V sin(phi) cos(theta) - W cos(phi)
 /// cos(theta)` (m/s) of a state.
 pub fn climb_rate<D: Scalar>(x: &StateVector<D>) -> D {
-    let (sf, cf) = x[6].sin_cos();
-    let (st, ct) = x[7].sin_cos();
-    x[0] * st - x[1] * sf * ct - x[2] * cf * ct
+    climb_rate_trig(x, &EulerTrig::of(&Vector3::new(x[6], x[7], x[8])))
+}
+
+/// [`climb_rate`] with the sines and cosines of the state's `phi`, `theta`.
+#[inline]
+fn climb_rate_trig<D: Scalar>(x: &StateVector<D>, t: &EulerTrig<D>) -> D {
+    x[0] * t.st - x[1] * t.sf * t.ct - x[2] * t.cf * t.ct
 }
 
 /// Lateral load factor from the kinematics, `n_y = (V' + r U - p W) / g -
 /// cos(theta) sin(phi)`: the body-y specific force over `g`.
-fn lateral_load<D: Scalar>(x: &StateVector<D>, xd: &StateVector<D>, g: f64) -> D {
-    let (sf, _) = x[6].sin_cos();
-    let ct = x[7].cos();
-    (xd[1] + x[5] * x[0] - x[3] * x[2]) * (1.0 / g) - ct * sf
+fn lateral_load<D: Scalar>(x: &StateVector<D>, xd: &StateVector<D>, g: f64, t: &EulerTrig<D>) -> D {
+    (xd[1] + x[5] * x[0] - x[3] * x[2]) * (1.0 / g) - t.ct * t.sf
 }
 
 #[inline(always)]
@@ -921,9 +929,12 @@ fn equations<D: Scalar, A: AeroModel, const N: usize>(
     z: &SVector<D, N>,
 ) -> SVector<D, N> {
     let p = point_of(setup, par, ac.g, z);
-    let (x, xd, u) = p.state();
+    // sines and cosines of phi and theta once, for the state, the residual
+    // and the climb and lateral-load constraints
+    let trig = EulerTrig::of(&p.euler());
+    let (x, xd, u) = p.state_with(&trig);
     let j = ac.mass.inertia().map(lift::<D>);
-    let f = residual_with(
+    let f = residual_with_trig(
         lift(ac.mass.m),
         &j,
         lift(ac.mass.m * ac.g),
@@ -932,14 +943,15 @@ fn equations<D: Scalar, A: AeroModel, const N: usize>(
         &xd,
         &x,
         &u,
+        &trig,
     );
     let f = sc.apply(&f);
     let mut out = SVector::<D, N>::zeros();
     for k in 0..N {
         out[k] = match setup.eqs[k] {
             Constraint::Dynamics(i) => f[i],
-            Constraint::ClimbRate => climb_rate(&x) - p.airspeed * par.gamma.sin(),
-            Constraint::LateralLoadFactor => lateral_load(&x, &xd, ac.g),
+            Constraint::ClimbRate => climb_rate_trig(&x, &trig) - p.airspeed * par.gamma.sin(),
+            Constraint::LateralLoadFactor => lateral_load(&x, &xd, ac.g, &trig),
         };
     }
     out
@@ -1137,7 +1149,7 @@ fn newton_with<A: AeroModel, J: ForwardDual<N>, const N: usize>(
     };
     let mut z = z0;
     let (mut f, mut j) = eval(&z);
-    if !f.iter().all(|x| x.is_finite()) || !j.iter().all(|x| x.is_finite()) {
+    if !all_finite(f.as_slice()) || !all_finite(j.as_slice()) {
         return Err(fail(
             "non-finite residual or Jacobian at the starting point".into(),
             0,
@@ -1165,7 +1177,7 @@ fn newton_with<A: AeroModel, J: ForwardDual<N>, const N: usize>(
         let mut accepted = false;
         let mut step_size = f64::INFINITY;
         if let Some(dz) = solve_linear(j, -f) {
-            if dz.iter().all(|x| x.is_finite()) {
+            if all_finite(dz.as_slice()) {
                 if max_abs(&dz) < opts.step_tolerance {
                     if max_abs(&f) < opts.stall_tolerance {
                         return Ok(Solved {
@@ -1199,7 +1211,7 @@ fn newton_with<A: AeroModel, J: ForwardDual<N>, const N: usize>(
                     let zn = z + dz * a;
                     let (fnew, jnew) = eval(&zn);
                     let pn = norm2(&fnew);
-                    if pn <= phi * (1.0 - 1e-4 * a) && jnew.iter().all(|x| x.is_finite()) {
+                    if pn <= phi * (1.0 - 1e-4 * a) && all_finite(jnew.as_slice()) {
                         z = zn;
                         f = fnew;
                         j = jnew;
@@ -1226,7 +1238,7 @@ fn newton_with<A: AeroModel, J: ForwardDual<N>, const N: usize>(
                     let zn = z + dz;
                     let (fnew, jnew) = eval(&zn);
                     let pn = norm2(&fnew);
-                    if pn < phi && jnew.iter().all(|x| x.is_finite()) {
+                    if pn < phi && all_finite(jnew.as_slice()) {
                         z = zn;
                         f = fnew;
                         j = jnew;
