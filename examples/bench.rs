@@ -90,15 +90,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             for _ in 0..1000 {
                 match w.as_str() {
                     "W1" => {
-                        black_box(
-                            linearize_rigid_fast(&rigid, black_box(&x0), black_box(&u0)).ok(),
-                        );
+                        let r = linearize_rigid_fast(&rigid, black_box(&x0), black_box(&u0));
+                        black_box(&r);
                     }
                     "W2" => {
-                        black_box(trim(&ac, black_box(&w2c), &opts).ok());
+                        let r = trim(&ac, black_box(&w2c), &opts);
+                        black_box(&r);
                     }
                     "W3" => {
-                        black_box(trim(&ac, black_box(&w3c), &opts).ok());
+                        let r = trim(&ac, black_box(&w3c), &opts);
+                        black_box(&r);
                     }
                     _ => {
                         let r = Range {
@@ -136,14 +137,19 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     );
     let w1_ns = median_ns(
         || {
-            black_box(linearize_rigid_fast(&rigid, black_box(&x0), black_box(&u0)).ok());
+            // the result is kept by reference: moving the 2.5 kB result
+            // through `.ok()` and `black_box` by value would time two copies
+            // that a caller does not make
+            let r = linearize_rigid_fast(&rigid, black_box(&x0), black_box(&u0));
+            black_box(&r);
         },
         n,
         batches,
     );
     let w2_ns = median_ns(
         || {
-            black_box(trim(&ac, black_box(&w2c), &opts).ok());
+            let r = trim(&ac, black_box(&w2c), &opts);
+            black_box(&r);
         },
         n / 4,
         batches,
@@ -152,7 +158,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let t3 = trim(&ac, &w3c, &opts)?;
     let w3_ns = median_ns(
         || {
-            black_box(trim(&ac, black_box(&w3c), &opts).ok());
+            let r = trim(&ac, black_box(&w3c), &opts);
+            black_box(&r);
         },
         n / 8,
         batches,

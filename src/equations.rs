@@ -202,35 +202,33 @@ pub fn residual_with_trig<D: Scalar, F: FnOnce(&AirData<D>) -> Actions<D>>(
     u: &InputVector<D>,
     trig: &EulerTrig<D>,
 ) -> StateVector<D> {
-    let s = State::from_vector(x);
-    let sd = State::from_vector(xdot);
+    // the air data are built straight from the state (no intermediate
+    // copies of the large dual scalars), and the rigid-body terms read
+    // them back from there
     let air = AirData {
-        v: s.v,
-        omega: s.omega,
-        v_dot: sd.v,
+        v: Vector3::new(x[state::U], x[state::V], x[state::W]),
+        omega: Vector3::new(x[state::P], x[state::Q], x[state::R]),
+        v_dot: Vector3::new(xdot[state::U], xdot[state::V], xdot[state::W]),
         controls: *u,
         rho,
     };
     let act = aero(&air);
-    // sines and cosines of phi and theta, once for gravity and kinematics
     let fg = gravity_body_trig(weight, trig);
-    let ti = translational_inertia_p(m, &s.v, &s.omega, &sd.v);
-    let ri = rotational_inertia_p(j, &s.omega, &sd.omega);
-    let force = Vector3::new(
+    let omega_dot = Vector3::new(xdot[state::P], xdot[state::Q], xdot[state::R]);
+    let ti = translational_inertia_p(m, &air.v, &air.omega, &air.v_dot);
+    let ri = rotational_inertia_p(j, &air.omega, &omega_dot);
+    let ed = Vector3::new(xdot[state::PHI], xdot[state::THETA], xdot[state::PSI]);
+    let se = s321_times(trig, &ed);
+    let om = &air.omega;
+    StateVector::from_column_slice(&[
         ti[0] - act.force[0] - fg[0],
         ti[1] - act.force[1] - fg[1],
         ti[2] - act.force[2] - fg[2],
-    );
-    let moment = Vector3::new(
         ri[0] - act.moment[0],
         ri[1] - act.moment[1],
         ri[2] - act.moment[2],
-    );
-    let se = s321_times(trig, &sd.euler);
-    let kin = Vector3::new(se[0] - s.omega[0], se[1] - s.omega[1], se[2] - s.omega[2]);
-    let mut f = StateVector::zeros();
-    f.fixed_rows_mut::<3>(row::X).copy_from(&force);
-    f.fixed_rows_mut::<3>(row::L).copy_from(&moment);
-    f.fixed_rows_mut::<3>(row::KIN_P).copy_from(&kin);
-    f
+        se[0] - om[0],
+        se[1] - om[1],
+        se[2] - om[2],
+    ])
 }

@@ -399,9 +399,18 @@ pub fn linearize_rigid_fast<A: AeroModel>(
     let j = ac.mass.inertia();
     let e0 = Vector3::new(x0[state::PHI], x0[state::THETA], x0[state::PSI]);
     let s = crate::kinematics::s321(&e0);
-    let mut m = SMatrix::<f64, N_STATES, N_STATES>::zeros();
-    let mut k = SMatrix::<f64, N_STATES, N_STATES>::zeros();
-    let mut uu = SMatrix::<f64, N_STATES, 4>::zeros();
+    // the result is filled in place (returning five matrices built apart
+    // would copy 2.5 kB)
+    let mut lin = Linearization {
+        states: crate::equations::state::NAMES,
+        inputs: crate::equations::input::NAMES,
+        m: SMatrix::zeros(),
+        k: SMatrix::zeros(),
+        u: SMatrix::zeros(),
+        a: SMatrix::zeros(),
+        b: SMatrix::zeros(),
+    };
+    let (m, k, uu) = (&mut lin.m, &mut lin.k, &mut lin.u);
     for (i, di) in d.iter().enumerate() {
         for c in 0..3 {
             m[(i, c)] = di[c];
@@ -430,9 +439,9 @@ pub fn linearize_rigid_fast<A: AeroModel>(
         .try_inverse()
         .filter(|fi| norm1(&fblk) * norm1(fi) < 1e14)
         .ok_or_else(|| Error::SingularMass {
-            condition: diagnose_mass_matrix(&m)
+            condition: diagnose_mass_matrix(m)
                 .unwrap_or_else(|| "force block of M is singular".into()),
-            cond: mass_condition(&m, ac.mass.m),
+            cond: mass_condition(m, ac.mass.m),
         })?;
     let jinv = j
         .try_inverse()
@@ -457,7 +466,7 @@ pub fn linearize_rigid_fast<A: AeroModel>(
             x1[0], x1[1], x1[2], x2[0], x2[1], x2[2], x3[0], x3[1], x3[2],
         ]
     };
-    let mut a = SMatrix::<f64, N_STATES, N_STATES>::zeros();
+    let a = &mut lin.a;
     for c in 0..N_STATES {
         // A = -M^-1 K
         let col = solve_col(3 + c, -1.0);
@@ -465,7 +474,7 @@ pub fn linearize_rigid_fast<A: AeroModel>(
             a[(i, c)] = *v;
         }
     }
-    let mut b = SMatrix::<f64, N_STATES, 4>::zeros();
+    let b = &mut lin.b;
     for c in 0..4 {
         // B = M^-1 U, U = -dF/du
         let col = solve_col(12 + c, -1.0);
@@ -474,17 +483,9 @@ pub fn linearize_rigid_fast<A: AeroModel>(
         }
     }
     // a non-finite entry of M, K or U propagates into A or B
-    check_finite("A", &a)?;
-    check_finite("B", &b)?;
-    Ok(Linearization {
-        states: crate::equations::state::NAMES,
-        inputs: crate::equations::input::NAMES,
-        m,
-        k,
-        u: uu,
-        a,
-        b,
-    })
+    check_finite("A", &lin.a)?;
+    check_finite("B", &lin.b)?;
+    Ok(lin)
 }
 
 /// A second, independent derivation of `A` and `B` for a rigid aircraft:
