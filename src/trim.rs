@@ -928,6 +928,19 @@ fn equations<D: Scalar, A: AeroModel, const N: usize>(
     par: &Params<D>,
     z: &SVector<D, N>,
 ) -> SVector<D, N> {
+    equations_and_rows(ac, sc, setup, par, z).0
+}
+
+/// The trim equations at `z` and the nine scaled rows of the residual they
+/// were selected from (reused for the report of a converged trim).
+#[inline(always)]
+fn equations_and_rows<D: Scalar, A: AeroModel, const N: usize>(
+    ac: &RigidAircraft<&A>,
+    sc: &RowScale,
+    setup: &Setup<N>,
+    par: &Params<D>,
+    z: &SVector<D, N>,
+) -> (SVector<D, N>, StateVector<D>) {
     let p = point_of(setup, par, ac.g, z);
     // sines and cosines of phi and theta once, for the state, the residual
     // and the climb and lateral-load constraints
@@ -954,7 +967,7 @@ fn equations<D: Scalar, A: AeroModel, const N: usize>(
             Constraint::LateralLoadFactor => lateral_load(&x, &xd, ac.g, &trig),
         };
     }
-    out
+    (out, f)
 }
 
 /// `a < b`, false when either is NaN.
@@ -1094,6 +1107,9 @@ struct Solved<const N: usize> {
     z: SVector<f64, N>,
     iterations: usize,
     by: Convergence,
+    /// The nine scaled residual rows at `z` when the last evaluation was
+    /// the real one there (so the report need not evaluate them again).
+    rows: Option<StateVector<f64>>,
 }
 
 /// The largest number of unknowns for which the Newton iteration uses
@@ -1165,6 +1181,7 @@ fn newton_with<A: AeroModel, J: ForwardDual<N>, const N: usize>(
                 z,
                 iterations: it,
                 by: Convergence::Residual,
+                rows: None,
             });
         }
         if it >= opts.max_iterations {
@@ -1184,6 +1201,7 @@ fn newton_with<A: AeroModel, J: ForwardDual<N>, const N: usize>(
                             z,
                             iterations: it,
                             by: Convergence::Step,
+                            rows: None,
                         });
                     }
                     return Err(fail(
@@ -1197,12 +1215,13 @@ fn newton_with<A: AeroModel, J: ForwardDual<N>, const N: usize>(
                 // the Jacobian when it lands.
                 if max_abs(&f) < 1e-4 {
                     let zn = z + dz;
-                    let fnew = values(&equations(ac, sc, setup, par, &zn));
+                    let (fnew, rows) = equations_and_rows(ac, sc, setup, par, &zn);
                     if max_abs(&fnew) < opts.tolerance {
                         return Ok(Solved {
                             z: zn,
                             iterations: it + 1,
                             by: Convergence::Residual,
+                            rows: Some(rows),
                         });
                     }
                 }
@@ -1269,6 +1288,7 @@ fn newton_with<A: AeroModel, J: ForwardDual<N>, const N: usize>(
                     z,
                     iterations: it,
                     by: Convergence::Step,
+                    rows: None,
                 });
             }
             return Err(fail(
@@ -1525,7 +1545,10 @@ fn solve<A: AeroModel + ModelChecks, const N: usize>(
     par: &Params<f64>,
     opts: &TrimOptions,
 ) -> Result<TrimResult> {
-    let rho = atmosphere::density_checked(altitude)?;
+    // `par.rho` is the density at `altitude` (set up with it), so only the
+    // check remains
+    atmosphere::check_altitude(altitude)?;
+    let rho = par.rho;
     let rigid = ac.at_density(rho);
     let sc = RowScale::of(&ac.mass)?;
     let mut z0 = SVector::<f64, N>::zeros();
@@ -1551,7 +1574,10 @@ fn finish<A: AeroModel + ModelChecks, const N: usize>(
     opts: &TrimOptions,
 ) -> Result<TrimResult> {
     let (x, xd, u) = p.state();
-    let f = sc.apply(&residual(rigid, &xd, &x, &u));
+    let f = match solved.rows {
+        Some(rows) => rows,
+        None => sc.apply(&residual(rigid, &xd, &x, &u)),
+    };
     let mut res = Residuals::new();
     for i in 0..N_STATES {
         let unit = match i {
