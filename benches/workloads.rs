@@ -23,13 +23,24 @@ fn workloads(c: &mut Criterion) {
     let (x0, u0) = (t2.state, t2.controls);
 
     c.bench_function("W1 linearize", |b| {
-        b.iter(|| linearize_rigid_fast(&rigid, black_box(&x0), black_box(&u0)).ok())
+        // results kept by reference, as in `examples/bench.rs` (not copied
+        // through `.ok()`)
+        b.iter(|| {
+            let r = linearize_rigid_fast(&rigid, black_box(&x0), black_box(&u0));
+            black_box(&r);
+        })
     });
     c.bench_function("W2 level trim", |b| {
-        b.iter(|| trim(&ac, black_box(&w2), &opts).ok())
+        b.iter(|| {
+            let r = trim(&ac, black_box(&w2), &opts);
+            black_box(&r);
+        })
     });
     c.bench_function("W3 turn trim", |b| {
-        b.iter(|| trim(&ac, black_box(&w3), &opts).ok())
+        b.iter(|| {
+            let r = trim(&ac, black_box(&w3), &opts);
+            black_box(&r);
+        })
     });
     let speeds = Range {
         start: 35.0,

@@ -6,7 +6,7 @@
 //! `A = -M^-1 K`, `B = M^-1 U`, following the chapter "Dynamics of rigid
 //! aircraft" (equation numbers `(2.x)` in the docs refer to it).
 //!
-//! Layers, bottom up: [`scalar`], [`kinematics`], [`gravity`],
+//! Layers, bottom up: [`scalar`] (and [`jet`]), [`kinematics`], [`gravity`],
 //! [`rigid_body`]; [`aerodynamics`] (the model interface) and
 //! [`stability_derivatives`] (the chapter's model); [`equations`] (the
 //! residual `F(x', x, u)`); [`linearize`]; [`chapter`] (the decoupled forms,

@@ -2,11 +2,13 @@
 //!
 //! Every function of the equations of motion is generic over a type `D:
 //! Scalar`. `f64` is a `Scalar`, and so are the dual numbers of `num-dual`
-//! (`Dual64`, `DualSVec64<N>`, `HyperDualVec64<M, N>`, `Dual2Vec64<N>`), so the
+//! (`Dual64`, `DualSVec64<N>`, `HyperDualVec64<M, N>`, `Dual2Vec64<N>`) and the
+//! crate's own [`crate::jet::Jet64`] (built with `num-dual`'s macros), so the
 //! same code gives values, exact first derivatives and exact second
-//! derivatives. This is the only file that names `num-dual`'s bounds: when
-//! `num-dual` changes its trait (as 0.15 did, to `DualNum<Primitive = f64>`),
-//! only this file has to follow.
+//! derivatives. This is the only file that names `num-dual`'s bounds (and
+//! `jet` the only one that implements them): when `num-dual` changes its
+//! trait (as 0.15 did, to `DualNum<Primitive = f64>`), only these two files
+//! have to follow.
 //!
 //! Comparisons between dual numbers look only at the real part, so a branch
 //! (a table segment, a `max`, an `abs` at zero) yields a one-sided derivative.
