@@ -1000,25 +1000,38 @@ fn solve_linear<const N: usize>(
     // overhead of nalgebra's (row, column) indexing.
     let mut m = [[0.0f64; N]; N];
     let mut x = [0.0f64; N];
-    let mut amax = 0.0f64;
+    // the largest |a_ij| as N independent column maxima (one serial chain
+    // of N^2 `max` was a fifth of the solve); a NaN or an infinity refuses
+    // the system outright
+    if !all_finite(a.as_slice()) {
+        return None;
+    }
+    let mut colmax = [0.0f64; N];
     for i in 0..N {
-        for (jj, mij) in m[i].iter_mut().enumerate() {
+        for (jj, (mij, cm)) in m[i].iter_mut().zip(colmax.iter_mut()).enumerate() {
             *mij = a[(i, jj)];
-            amax = amax.max(mij.abs());
+            let v = mij.abs();
+            *cm = if v > *cm { v } else { *cm };
         }
         x[i] = b[i];
     }
-    if !amax.is_finite() || amax == 0.0 {
+    let amax = colmax
+        .iter()
+        .fold(0.0f64, |acc, &v| if v > acc { v } else { acc });
+    if amax == 0.0 {
         return None;
     }
     for k in 0..N {
         let mut piv = k;
-        for i in k + 1..N {
-            if m[i][k].abs() > m[piv][k].abs() {
+        let mut pmax = m[k][k].abs();
+        for (i, row) in m.iter().enumerate().skip(k + 1) {
+            let v = row[k].abs();
+            if v > pmax {
                 piv = i;
+                pmax = v;
             }
         }
-        if !below(1e-14 * amax, m[piv][k].abs()) {
+        if !below(1e-14 * amax, pmax) {
             return None;
         }
         if piv != k {
