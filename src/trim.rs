@@ -1447,13 +1447,14 @@ pub fn trim<A: AeroModel + ModelChecks>(
     ac.aero.check_airspeed(cond.airspeed)?;
     let start = opts.start.unwrap_or_default();
     let (built, par) = build(cond, ac.g, &start);
-    let mut r = match built {
-        Built::S3(s) => solve(ac, cond.altitude, &s, &par, opts),
-        Built::S7(s) => solve(ac, cond.altitude, &s, &par, opts),
-        Built::S8(s) => solve(ac, cond.altitude, &s, &par, opts),
-    }?;
-    r.condition = Some(*cond);
-    Ok(r)
+    // the condition goes into the result where it is built (setting it
+    // afterwards moved the whole result once more)
+    let c = Some(*cond);
+    match built {
+        Built::S3(s) => solve(ac, cond.altitude, &s, &par, opts, c),
+        Built::S7(s) => solve(ac, cond.altitude, &s, &par, opts, c),
+        Built::S8(s) => solve(ac, cond.altitude, &s, &par, opts, c),
+    }
 }
 
 fn check_general<const N: usize>(spec: &GeneralTrim<N>) -> Result<()> {
@@ -1521,7 +1522,7 @@ pub fn trim_general<A: AeroModel + ModelChecks, const N: usize>(
         ac.aero.check_airspeed(spec.point.airspeed)?;
     }
     let (setup, par) = general_setup(spec, opts);
-    solve(ac, spec.altitude, &setup, &par, opts)
+    solve(ac, spec.altitude, &setup, &par, opts, None)
 }
 
 fn general_setup<const N: usize>(
@@ -1557,6 +1558,7 @@ fn solve<A: AeroModel + ModelChecks, const N: usize>(
     setup: &Setup<N>,
     par: &Params<f64>,
     opts: &TrimOptions,
+    condition: Option<FlightCondition>,
 ) -> Result<TrimResult> {
     // `par.rho` is the density at `altitude` (set up with it), so only the
     // check remains
@@ -1570,7 +1572,9 @@ fn solve<A: AeroModel + ModelChecks, const N: usize>(
     }
     let solved = newton(&rigid, &sc, setup, par, z0, opts)?;
     let p = point_of(setup, par, ac.g, &solved.z);
-    finish(ac, &rigid, &sc, setup, par, p, altitude, rho, solved, opts)
+    finish(
+        ac, &rigid, &sc, setup, par, p, altitude, rho, solved, opts, condition,
+    )
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -1585,6 +1589,7 @@ fn finish<A: AeroModel + ModelChecks, const N: usize>(
     rho: f64,
     solved: Solved<N>,
     opts: &TrimOptions,
+    condition: Option<FlightCondition>,
 ) -> Result<TrimResult> {
     let (x, xd, u) = p.state();
     let f = match solved.rows {
@@ -1668,7 +1673,7 @@ fn finish<A: AeroModel + ModelChecks, const N: usize>(
         );
     }
     Ok(TrimResult {
-        condition: None,
+        condition,
         altitude,
         rho,
         gamma: par.gamma,
