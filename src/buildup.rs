@@ -136,7 +136,7 @@ use crate::equations::{InputVector, RigidAircraft};
 use crate::error::{Error, Result};
 use crate::gravity::STANDARD_GRAVITY;
 use crate::rigid_body::{cross, MassProperties};
-use crate::scalar::{lift, Scalar};
+use crate::scalar::{lift, sin_cos, Scalar};
 use crate::stability_derivatives::Geometry;
 use nalgebra::Vector3;
 use std::path::Path;
@@ -957,13 +957,13 @@ impl AeroModel for BuildUp {
         let [cl, cd, cy, croll, cm, cn] = self.coefficients(vars);
         let g = &self.geometry;
         let qs = st.qbar * g.s;
-        let (sa, ca) = vars[Variable::Alpha.index()].sin_cos();
+        let (sa, ca) = sin_cos(vars[Variable::Alpha.index()]);
         let force = match self.rotation {
             WindToBody::Alpha => {
                 Vector3::new(qs * (cl * sa - cd * ca), qs * cy, qs * (-cd * sa - cl * ca))
             }
             WindToBody::AlphaBeta => {
-                let (sb, cb) = vars[Variable::Beta.index()].sin_cos();
+                let (sb, cb) = sin_cos(vars[Variable::Beta.index()]);
                 Vector3::new(
                     qs * (cl * sa - cd * ca * cb - cy * ca * sb),
                     qs * (cy * cb - cd * sb),

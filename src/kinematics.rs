@@ -10,7 +10,7 @@
 //! sequence (and checked by the identity `S S^-1 = I` in the tests).
 
 use crate::error::{Error, Result};
-use crate::scalar::Scalar;
+use crate::scalar::{sin_cos, Scalar};
 use nalgebra::{Matrix3, Vector3};
 
 /// Index of the bank angle `phi` in an Euler-angle vector.
@@ -43,8 +43,8 @@ impl<D: Scalar> EulerTrig<D> {
     /// The trigonometric functions of `e = (phi, theta, psi)` (rad).
     #[inline]
     pub fn of(e: &Vector3<D>) -> Self {
-        let (sf, cf) = e[PHI].sin_cos();
-        let (st, ct) = e[THETA].sin_cos();
+        let (sf, cf) = sin_cos(e[PHI]);
+        let (st, ct) = sin_cos(e[THETA]);
         Self { sf, cf, st, ct }
     }
 }
@@ -73,8 +73,8 @@ pub fn s321_times<D: Scalar>(t: &EulerTrig<D>, ed: &Vector3<D>) -> Vector3<D> {
 /// ```
 /// Defined for every attitude (no singularity).
 pub fn s321<D: Scalar>(e: &Vector3<D>) -> Matrix3<D> {
-    let (sf, cf) = e[PHI].sin_cos();
-    let (st, ct) = e[THETA].sin_cos();
+    let (sf, cf) = sin_cos(e[PHI]);
+    let (st, ct) = sin_cos(e[THETA]);
     let z = D::zero();
     let o = D::one();
     Matrix3::new(o, z, -st, z, cf, ct * sf, z, -sf, ct * cf)
@@ -111,8 +111,8 @@ pub fn check_theta(theta: f64) -> Result<()> {
 /// `|cos theta| < 1e-8`, never an infinite or huge finite matrix.
 pub fn s321_inv<D: Scalar>(e: &Vector3<D>) -> Result<Matrix3<D>> {
     check_theta(e[THETA].re())?;
-    let (sf, cf) = e[PHI].sin_cos();
-    let (st, ct) = e[THETA].sin_cos();
+    let (sf, cf) = sin_cos(e[PHI]);
+    let (st, ct) = sin_cos(e[THETA]);
     let tt = st / ct;
     let z = D::zero();
     let o = D::one();
@@ -139,8 +139,8 @@ pub fn euler_rates<D: Scalar>(e: &Vector3<D>, omega: &Vector3<D>) -> Result<Vect
 /// (the transpose of the `R^N_321` of (2.34), which maps body to NED).
 /// `R = R1(phi) R2(theta) R3(psi)`; orthonormal with determinant 1.
 pub fn ned_to_body<D: Scalar>(e: &Vector3<D>) -> Matrix3<D> {
-    let (sf, cf) = e[PHI].sin_cos();
-    let (st, ct) = e[THETA].sin_cos();
+    let (sf, cf) = sin_cos(e[PHI]);
+    let (st, ct) = sin_cos(e[THETA]);
     let (sp, cp) = e[PSI].sin_cos();
     Matrix3::new(
         ct * cp,

@@ -32,3 +32,20 @@ pub fn lift<D: Scalar>(x: f64) -> D {
 pub fn re<D: Scalar>(x: D) -> f64 {
     x.re()
 }
+
+/// `(sin x, cos x)`, equal bit for bit to `x.sin_cos()`, without the
+/// library call when `x` is exactly zero (a wings-level bank angle, a zero
+/// sideslip) and the scalar carries at most first derivatives: `sin 0 = 0`
+/// with derivative `cos 0 = 1` times that of `x`, which is `x` itself, and
+/// `cos 0 = 1` with derivative `-sin 0` times that of `x`, which is
+/// `x * (-x_re) + 1` (`-sin(+-0)` is `-+0`: the signs of the zeros match
+/// too). Scalars with second derivatives take the library path
+/// (`cos'' 0 = -1`).
+#[inline(always)]
+pub fn sin_cos<D: Scalar>(x: D) -> (D, D) {
+    if D::NDERIV <= 1 && x.re() == 0.0 {
+        (x, x * (-x.re()) + 1.0)
+    } else {
+        x.sin_cos()
+    }
+}

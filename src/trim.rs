@@ -84,7 +84,7 @@ use crate::error::{Error, Result};
 use crate::jet::{ForwardDual, Jet64};
 use crate::kinematics::{check_theta, EulerTrig};
 use crate::linearize::{all_finite, jacobian_of, linearize_aircraft, seed, values, Linearization};
-use crate::scalar::{lift, Scalar};
+use crate::scalar::{lift, sin_cos, Scalar};
 use crate::stability_derivatives::Reference;
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 use num_dual::{Dual64, DualSVec64};
@@ -170,8 +170,8 @@ impl<D: Scalar> TrimPoint<D> {
     /// The body velocity `(U, V, W) = V (cos(alpha) cos(beta), sin(beta),
     /// sin(alpha) cos(beta))` (m/s).
     pub fn velocity(&self) -> Vector3<D> {
-        let (sa, ca) = self.alpha.sin_cos();
-        let (sb, cb) = self.beta.sin_cos();
+        let (sa, ca) = sin_cos(self.alpha);
+        let (sb, cb) = sin_cos(self.beta);
         let v = self.airspeed;
         Vector3::new(v * ca * cb, v * sb, v * sa * cb)
     }

@@ -175,3 +175,48 @@ fn level_trim_with_jets_matches_the_published_values() {
     assert!((t.controls[1] - 2.736584991925854e-02).abs() < 1e-13);
     assert!((t.controls[0] - 4.710302326921375e-01).abs() < 1e-13);
 }
+
+/// `scalar::sin_cos` equals `sin_cos()` bit for bit at +0 and -0 (where it
+/// skips the library) and elsewhere, for f64 and the first-order duals; a
+/// second-order dual keeps `cos'' 0 = -1`.
+#[test]
+fn sin_cos_at_zero_is_exact() {
+    use flightlin::scalar::sin_cos;
+    use num_dual::{Dual2_64, Dual64};
+    for x in [0.0f64, -0.0, 1e-300, 0.3, -2.0] {
+        let (a, b) = sin_cos(x);
+        let (c, d) = x.sin_cos();
+        assert_eq!(
+            (a.to_bits(), b.to_bits()),
+            (c.to_bits(), d.to_bits()),
+            "f64 at {x}"
+        );
+        let j = jet(x, [1.0, -2.5, 0.0]);
+        let (a, b) = sin_cos(j);
+        let (c, d) = j.sin_cos();
+        assert_eq!(
+            (a.re.to_bits(), b.re.to_bits()),
+            (c.re.to_bits(), d.re.to_bits())
+        );
+        let jbits = |x: &Jet64<N>| x.partials().map(f64::to_bits);
+        assert_eq!(jbits(&a), jbits(&c), "jet sin at {x}");
+        assert_eq!(jbits(&b), jbits(&d), "jet cos at {x}");
+        let v = dual(x, [1.0, -2.5, 0.0]);
+        let (a, b) = sin_cos(v);
+        let (c, d) = v.sin_cos();
+        let bits = |x: &DualSVec64<N>| {
+            let e = x.eps.unwrap_generic(nalgebra::Const::<N>, nalgebra::U1);
+            (x.re.to_bits(), e.map(f64::to_bits))
+        };
+        assert_eq!(bits(&a), bits(&c), "dual sin at {x}");
+        assert_eq!(bits(&b), bits(&d), "dual cos at {x}");
+        let s = Dual64::from(x).derivative();
+        let (a, b) = sin_cos(s);
+        let (c, d) = s.sin_cos();
+        assert_eq!((a.re, a.eps, b.re, b.eps), (c.re, c.eps, d.re, d.eps));
+    }
+    // second order: cos(x) = 1 - x^2/2 + ..., so d2/dx2 cos at 0 is -1
+    let h = Dual2_64::from(0.0).derivative();
+    let (_, c) = sin_cos(h);
+    assert_eq!(c.v2, -1.0);
+}
