@@ -304,9 +304,9 @@ pub fn jacobian_of<const R: usize, const N: usize>(
 /// A vector dual number type with `N` derivative directions that can seed
 /// a real vector and read back a Jacobian: implemented by [`Jet64<N>`] and
 /// by `num-dual`'s `DualSVec64<N>`, so that a solver can pick the faster of
-/// the two for its size (the jet below about 5 directions, where the
+/// the two for its size (the jet for up to 3 directions, where the
 /// `Option` branch dominates `num-dual`'s cost; `DualSVec64` above, where
-/// skipping the derivative of constants pays).
+/// skipping the derivative work of constants pays).
 pub trait ForwardDual<const N: usize>: crate::scalar::Scalar {
     /// Lift a real vector with the identity seed.
     fn seed_vector(v: &SVector<f64, N>) -> SVector<Self, N>;

@@ -1126,9 +1126,11 @@ struct Solved<const N: usize> {
 }
 
 /// The largest number of unknowns for which the Newton iteration uses
-/// [`Jet64`] rather than `DualSVec64` (measured: the jet is faster for
-/// 1 to 4 directions, slower from 7; see `crate::jet`).
-const JET_MAX_UNKNOWNS: usize = 4;
+/// [`Jet64`] rather than `DualSVec64`. Measured on the trainer: with 3
+/// unknowns (the level trims) the jet halves the trim time, with 8 (the
+/// turns) it is about 15 % slower; on the residual alone the two are equal
+/// at 3 directions and the jet is slower from 4 (see `crate::jet`).
+const JET_MAX_UNKNOWNS: usize = 3;
 
 /// Newton with backtracking, Levenberg-Marquardt as fallback, with the
 /// Jacobian from the faster dual type for `N` unknowns.
