@@ -877,8 +877,9 @@ impl BuildUp {
         ]
     }
 
-    /// Whether any coefficient has a table factor.
-    pub fn has_tables(&self) -> bool {
+    /// The six term lists: `CL`, the extra terms of `CD`, `CY`, `Cl`, `Cm`,
+    /// `Cn`.
+    fn parts(&self) -> [&Coefficient; 6] {
         [
             &self.lift,
             &self.drag.extra,
@@ -887,18 +888,15 @@ impl BuildUp {
             &self.pitch,
             &self.yaw,
         ]
-        .iter()
-        .any(|c| c.has_tables())
+    }
+
+    /// Whether any coefficient has a table factor.
+    pub fn has_tables(&self) -> bool {
+        self.parts().iter().any(|c| c.has_tables())
     }
 
     fn all_tables(&self) -> impl Iterator<Item = &Table> {
-        self.lift
-            .tables()
-            .chain(self.drag.extra.tables())
-            .chain(self.side.tables())
-            .chain(self.roll.tables())
-            .chain(self.pitch.tables())
-            .chain(self.yaw.tables())
+        self.parts().into_iter().flat_map(|c| c.tables())
     }
 
     /// Validate geometry, terms, thrust.

@@ -73,8 +73,7 @@ pub fn s321_times<D: Scalar>(t: &EulerTrig<D>, ed: &Vector3<D>) -> Vector3<D> {
 /// ```
 /// Defined for every attitude (no singularity).
 pub fn s321<D: Scalar>(e: &Vector3<D>) -> Matrix3<D> {
-    let (sf, cf) = sin_cos(e[PHI]);
-    let (st, ct) = sin_cos(e[THETA]);
+    let EulerTrig { sf, cf, st, ct } = EulerTrig::of(e);
     let z = D::zero();
     let o = D::one();
     Matrix3::new(o, z, -st, z, cf, ct * sf, z, -sf, ct * cf)
@@ -111,8 +110,7 @@ pub fn check_theta(theta: f64) -> Result<()> {
 /// `|cos theta| < 1e-8`, never an infinite or huge finite matrix.
 pub fn s321_inv<D: Scalar>(e: &Vector3<D>) -> Result<Matrix3<D>> {
     check_theta(e[THETA].re())?;
-    let (sf, cf) = sin_cos(e[PHI]);
-    let (st, ct) = sin_cos(e[THETA]);
+    let EulerTrig { sf, cf, st, ct } = EulerTrig::of(e);
     let tt = st / ct;
     let z = D::zero();
     let o = D::one();
@@ -139,8 +137,7 @@ pub fn euler_rates<D: Scalar>(e: &Vector3<D>, omega: &Vector3<D>) -> Result<Vect
 /// (the transpose of the `R^N_321` of (2.34), which maps body to NED).
 /// `R = R1(phi) R2(theta) R3(psi)`; orthonormal with determinant 1.
 pub fn ned_to_body<D: Scalar>(e: &Vector3<D>) -> Matrix3<D> {
-    let (sf, cf) = sin_cos(e[PHI]);
-    let (st, ct) = sin_cos(e[THETA]);
+    let EulerTrig { sf, cf, st, ct } = EulerTrig::of(e);
     let (sp, cp) = e[PSI].sin_cos();
     Matrix3::new(
         ct * cp,
