@@ -548,8 +548,12 @@ pub struct TrimOptions {
     /// above it a vanishing step is a failure (a stall), never a result.
     pub stall_tolerance: f64,
     /// Starting values of the unknowns (the fixed quantities come from the
-    /// condition); `None` is the bench start (`dT = 0.5`, all else 0, and for
-    /// a bank-given turn `psi' = g tan(phi) / V`).
+    /// condition); `None` is the bench start (`dT = 0.5`, all else 0; for
+    /// a bank-given turn `psi' = g tan(phi) / V`, for a turn given by its
+    /// rate `tan(phi) = V psi' cos(gamma) / g` and for one given by its load
+    /// factor `tan(phi) = sqrt(n^2 - 1)`, the coordinated-turn relations).
+    /// A given start keeps its own values, except that a zero bank or turn
+    /// rate of a turn is replaced by these.
     pub start: Option<TrimPoint>,
 }
 
@@ -677,7 +681,8 @@ pub struct TrimResult {
     /// The trimmed state `x = (U, V, W, p, q, r, phi, theta, psi)`.
     pub state: StateVector<f64>,
     /// The reference derivative `x0'` (zero accelerations, `e' = (0,
-    /// theta', psi')`), equal to [`crate::linearize::reference_xdot`].
+    /// theta', psi')`), equal to [`crate::linearize::reference_xdot`] of
+    /// the state up to rounding (that recomputes `e'` from the body rates).
     pub xdot: StateVector<f64>,
     /// The trimmed controls `(dT, de, da, dr)`.
     pub controls: InputVector<f64>,
@@ -1021,42 +1026,53 @@ fn solve_linear<const N: usize>(
     if amax == 0.0 {
         return None;
     }
-    for k in 0..N {
-        let mut piv = k;
-        let mut pmax = m[k][k].abs();
-        for (i, row) in m.iter().enumerate().skip(k + 1) {
+    // Rows are eliminated in place, in pivot order, without swapping
+    // them: `order[k]` is the row that holds pivot `k`. Every update runs
+    // over the whole row (a constant trip count, which the compiler turns
+    // into one vector operation per row); the entries left of the pivot
+    // column are dead and never read. This took about 150 ns for the 8x8
+    // turn trim, against about 210 ns for the swapping elimination over
+    // the shrinking row tails (same arithmetic on the live entries).
+    let mut done = [false; N];
+    let mut order = [0usize; N];
+    for (k, ok) in order.iter_mut().enumerate() {
+        let mut piv = N;
+        let mut pmax = 0.0;
+        for (i, row) in m.iter().enumerate() {
             let v = row[k].abs();
-            if v > pmax {
+            if !done[i] && v > pmax {
                 piv = i;
                 pmax = v;
             }
         }
-        if !below(1e-14 * amax, pmax) {
+        if piv == N || !below(1e-14 * amax, pmax) {
             return None;
         }
-        if piv != k {
-            m.swap(piv, k);
-            x.swap(piv, k);
-        }
-        let rk = m[k];
+        done[piv] = true;
+        *ok = piv;
+        let rk = m[piv];
+        let xk = x[piv];
         let inv = 1.0 / rk[k];
-        for i in k + 1..N {
-            let l = m[i][k] * inv;
-            if l != 0.0 {
-                for jj in k..N {
-                    m[i][jj] -= l * rk[jj];
+        for i in 0..N {
+            if !done[i] {
+                let l = m[i][k] * inv;
+                for (mij, rkj) in m[i].iter_mut().zip(rk.iter()) {
+                    *mij -= l * rkj;
                 }
-                x[i] -= l * x[k];
+                x[i] -= l * xk;
             }
         }
     }
+    let mut out = [0.0f64; N];
     for k in (0..N).rev() {
-        let mut acc = x[k];
+        let r = order[k];
+        let mut acc = x[r];
         for jj in k + 1..N {
-            acc -= m[k][jj] * x[jj];
+            acc -= m[r][jj] * out[jj];
         }
-        x[k] = acc / m[k][k];
+        out[k] = acc / m[r][k];
     }
+    let x = out;
     Some(SVector::from_column_slice(&x))
 }
 
@@ -1372,6 +1388,13 @@ fn build(cond: &FlightCondition, g: f64, start: &TrimPoint) -> (Built, Params<f6
             let (rule, angle_free) = match spec {
                 TurnSpec::TurnRate(r) => {
                     base.turn_rate = r;
+                    // the bank of a coordinated turn, tan(phi) = V psi'
+                    // cos(gamma) / g (exact at zero alpha and sideslip),
+                    // as the start: from phi = 0 the turn took one Newton
+                    // iteration more
+                    if base.phi == 0.0 {
+                        base.phi = (cond.airspeed * r * cond.gamma.cos() / g).atan();
+                    }
                     (Rule::None, T::Phi)
                 }
                 TurnSpec::Bank(phi) => {
@@ -1383,6 +1406,10 @@ fn build(cond: &FlightCondition, g: f64, start: &TrimPoint) -> (Built, Params<f6
                 }
                 TurnSpec::LoadFactor(n) => {
                     load_factor = n;
+                    // likewise tan(phi) = sqrt(n^2 - 1) (cos(phi) = 1/n)
+                    if base.phi == 0.0 {
+                        base.phi = (n * n - 1.0).max(0.0).sqrt().atan();
+                    }
                     (Rule::TurnFromLoadFactor, T::Phi)
                 }
             };

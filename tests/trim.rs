@@ -120,7 +120,19 @@ fn w3_coordinated_turn_matches_the_bench() {
     assert!(r.residual.get("climb_rate").unwrap().abs() < 1e-12);
     assert!(r.steady);
     assert!(r.iterations <= 8, "{} iterations", r.iterations);
-    assert_eq!(r.xdot, reference_xdot(&r.state).unwrap());
+    // x0' as the trim builds it, (0, 0, psi') in e', against the same
+    // derivative recomputed from the body rates, S321^-1 omega: equal to
+    // rounding (theta' = q cos(phi) - r sin(phi) cancels two products)
+    let xd = reference_xdot(&r.state).unwrap();
+    for i in 0..9 {
+        assert!(
+            (r.xdot[i] - xd[i]).abs() <= 1e-16,
+            "{i}: {:e} vs {:e}",
+            r.xdot[i],
+            xd[i]
+        );
+    }
+    assert_eq!(r.xdot[8], 0.1);
 }
 
 /// A model with a linear lift curve, a parabolic polar, a linear pitching
