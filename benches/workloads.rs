@@ -6,7 +6,7 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use flightlin::buildup::load;
 use flightlin::linearize::linearize_rigid_fast;
 use flightlin::sweep::{sweep, Range};
-use flightlin::trim::{trim, FlightCondition, TrimOptions};
+use flightlin::trim::{trim, FlightCondition, TrimOptions, TrimPoint};
 use std::hint::black_box;
 
 fn workloads(c: &mut Criterion) {
@@ -15,7 +15,11 @@ fn workloads(c: &mut Criterion) {
         "/aircraft/trainer.toml"
     ))
     .expect("the trainer aircraft file loads");
-    let opts = TrimOptions::default();
+    // the bench start exactly (see examples/bench.rs)
+    let opts = TrimOptions {
+        start: Some(TrimPoint::default()),
+        ..TrimOptions::default()
+    };
     let w2 = FlightCondition::level(60.0, 1000.0);
     let w3 = FlightCondition::turn_rate(60.0, 1000.0, 0.1);
     let t2 = trim(&ac, &w2, &opts).expect("W2 trims");

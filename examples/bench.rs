@@ -20,7 +20,7 @@ use flightlin::buildup::load;
 use flightlin::equations::residual;
 use flightlin::linearize::{linearize_rigid_fast, reference_xdot, state_space_explicit};
 use flightlin::sweep::{sweep, Range};
-use flightlin::trim::{trim, FlightCondition, TrimOptions};
+use flightlin::trim::{trim, FlightCondition, TrimOptions, TrimPoint};
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -77,7 +77,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 
     // W2 trim and the W1 point
     let w2c = FlightCondition::level(60.0, 1000.0);
-    let opts = TrimOptions::default();
+    // the bench start of W2 and W3, `(alpha, beta, phi, theta) = 0, dT =
+    // 0.5, de = da = dr = 0` exactly (`start: None` would add the
+    // coordinated-turn bank to the W3 start, one Newton iteration fewer)
+    let opts = TrimOptions {
+        start: Some(TrimPoint::default()),
+        ..TrimOptions::default()
+    };
     let t2 = trim(&ac, &w2c, &opts)?;
     let rigid = ac.at_density(t2.rho);
     let (x0, u0) = (t2.state, t2.controls);
@@ -164,6 +170,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         n / 8,
         batches,
     );
+    // the same turn from the library's own start (`start: None`): reported
+    // in the table, not in the JSON
+    let lib_opts = TrimOptions::default();
+    let t3_lib = trim(&ac, &w3c, &lib_opts)?;
+    let w3_lib_ns = median_ns(
+        || {
+            let r = trim(&ac, black_box(&w3c), &lib_opts);
+            black_box(&r);
+        },
+        n / 8,
+        batches,
+    );
 
     // W5: A, B against the explicit derivation
     let lin = linearize_rigid_fast(&rigid, &x0, &u0)?;
@@ -232,6 +250,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         println!(
             "W3 turn trim            {w3_ns:>10.1} ns   ({} iterations)",
             t3.iterations
+        );
+        println!(
+            "  from start: None      {w3_lib_ns:>10.1} ns   ({} iterations; the coordinated-turn bank as start)",
+            t3_lib.iterations
         );
         println!("W4 sweep {grid}x{grid} warm     {w4_s:>10.4} s    ({:.0} points/s, {w4_trimmed} trimmed, {threads} threads)", points / w4_s);
         println!("W4 sweep {grid}x{grid} cold     {w4_cold_s:>10.4} s    ({:.0} points/s, {w4_cold_trimmed} trimmed)", points / w4_cold_s);

@@ -548,12 +548,15 @@ pub struct TrimOptions {
     /// above it a vanishing step is a failure (a stall), never a result.
     pub stall_tolerance: f64,
     /// Starting values of the unknowns (the fixed quantities come from the
-    /// condition); `None` is the bench start (`dT = 0.5`, all else 0; for
-    /// a bank-given turn `psi' = g tan(phi) / V`, for a turn given by its
-    /// rate `tan(phi) = V psi' cos(gamma) / g` and for one given by its load
-    /// factor `tan(phi) = sqrt(n^2 - 1)`, the coordinated-turn relations).
-    /// A given start keeps its own values, except that a zero bank or turn
-    /// rate of a turn is replaced by these.
+    /// condition). `None` is the bench start (`dT = 0.5`, all else 0, the
+    /// [`TrimPoint::default`]) with the coordinated-turn relations for the
+    /// turn's unknown angle or rate: `tan(phi) = V psi' cos(gamma) / g` for
+    /// a turn given by its rate, `tan(phi) = sqrt(n^2 - 1)` for one given by
+    /// its load factor (from `phi = 0` these take one Newton iteration
+    /// more), and `psi' = g tan(phi) / V` for one given by its bank. A given
+    /// start keeps its own values, except that a zero turn rate of a
+    /// bank-given turn becomes `g tan(phi) / V`; `Some(TrimPoint::default())`
+    /// is the bench start exactly (benchmark W3 starts there).
     pub start: Option<TrimPoint>,
 }
 
@@ -994,11 +997,77 @@ fn solve_linear<const N: usize>(
     a: SMatrix<f64, N, N>,
     b: SVector<f64, N>,
 ) -> Option<SVector<f64, N>> {
+    solve_keeping(&a, &b, &mut Factors::new())
+}
+
+/// The factors of a Newton matrix kept for more right-hand sides (the
+/// chord steps): for 3 unknowns the matrix itself (solved in closed form by
+/// [`solve3`] each time), otherwise the LU factors of [`solve_keeping`].
+struct Factors<const N: usize> {
+    /// `N == 3`: the matrix.
+    a3: Matrix3<f64>,
+    /// The eliminated rows: row `order[k]` holds pivot `k` and the upper
+    /// factor right of it (the entries left of it are dead).
+    m: [[f64; N]; N],
+    /// The multipliers by column: `l[k][i]` eliminated column `k` from row
+    /// `i` (zero for the rows eliminated before).
+    l: [[f64; N]; N],
+    /// `order[k]`: the row of pivot `k`.
+    order: [usize; N],
+}
+
+impl<const N: usize> Factors<N> {
+    fn new() -> Self {
+        Self {
+            a3: Matrix3::zeros(),
+            m: [[0.0; N]; N],
+            l: [[0.0; N]; N],
+            order: [0; N],
+        }
+    }
+
+    /// Solve `a x = b` with the factors of the last successful
+    /// [`solve_keeping`].
+    fn solve(&self, b: &SVector<f64, N>) -> Option<SVector<f64, N>> {
+        if N == 3 {
+            let x = solve3(&self.a3, &[b[0], b[1], b[2]])?;
+            return Some(SVector::from_fn(|i, _| x[i]));
+        }
+        // the row operations of the elimination on b, whole rows as there
+        let mut y = [0.0f64; N];
+        y.copy_from_slice(b.as_slice());
+        for (k, lk) in self.l.iter().enumerate() {
+            let yk = y[self.order[k]];
+            for (yi, lki) in y.iter_mut().zip(lk.iter()) {
+                *yi -= lki * yk;
+            }
+        }
+        let mut out = [0.0f64; N];
+        for k in (0..N).rev() {
+            let r = self.order[k];
+            let mut acc = y[r];
+            for (mrj, oj) in self.m[r][k + 1..].iter().zip(out[k + 1..].iter()) {
+                acc -= mrj * oj;
+            }
+            out[k] = acc / self.m[r][k];
+        }
+        Some(SVector::from_column_slice(&out))
+    }
+}
+
+/// [`solve_linear`], keeping the factors in `keep` for [`Factors::solve`]
+/// (written there only when the solve succeeds).
+fn solve_keeping<const N: usize>(
+    a: &SMatrix<f64, N, N>,
+    b: &SVector<f64, N>,
+    keep: &mut Factors<N>,
+) -> Option<SVector<f64, N>> {
     if N == 3 {
         let x = solve3(
             &a.fixed_view::<3, 3>(0, 0).into_owned(),
             &[b[0], b[1], b[2]],
         )?;
+        keep.a3 = a.fixed_view::<3, 3>(0, 0).into_owned();
         return Some(SVector::from_fn(|i, _| x[i]));
     }
     // Row-major copies on the stack: plain arrays index without the
@@ -1035,6 +1104,9 @@ fn solve_linear<const N: usize>(
     // the shrinking row tails (same arithmetic on the live entries).
     let mut done = [false; N];
     let mut order = [0usize; N];
+    // the multipliers by column (a contiguous store per pivot: storing
+    // them by row cost a third more time)
+    let mut lc = [[0.0f64; N]; N];
     for (k, ok) in order.iter_mut().enumerate() {
         let mut piv = N;
         let mut pmax = 0.0;
@@ -1056,6 +1128,7 @@ fn solve_linear<const N: usize>(
         for i in 0..N {
             if !done[i] {
                 let l = m[i][k] * inv;
+                lc[k][i] = l;
                 for (mij, rkj) in m[i].iter_mut().zip(rk.iter()) {
                     *mij -= l * rkj;
                 }
@@ -1072,8 +1145,10 @@ fn solve_linear<const N: usize>(
         }
         out[k] = acc / m[r][k];
     }
-    let x = out;
-    Some(SVector::from_column_slice(&x))
+    keep.m = m;
+    keep.l = lc;
+    keep.order = order;
+    Some(SVector::from_column_slice(&out))
 }
 
 /// Solve a 3x3 system in closed form, `x = adj(a) b / det(a)` (the
@@ -1206,6 +1281,10 @@ fn newton_with<A: AeroModel, J: ForwardDual<N>, const N: usize>(
     let mut phi = norm2(&f);
     let mut mu = 1e-3;
     let mut it = 0;
+    // `|f_new| / |f|^2` of the last full Newton step (none yet)
+    let mut k_quad = f64::INFINITY;
+    // the factors of the last Newton matrix, for the chord steps
+    let mut factors = Factors::new();
     loop {
         if max_abs(&f) < opts.tolerance {
             return Ok(Solved {
@@ -1224,7 +1303,7 @@ fn newton_with<A: AeroModel, J: ForwardDual<N>, const N: usize>(
         }
         let mut accepted = false;
         let mut step_size = f64::INFINITY;
-        if let Some(dz) = solve_linear(j, -f) {
+        if let Some(dz) = solve_keeping(&j, &-f, &mut factors) {
             if all_finite(dz.as_slice()) {
                 if max_abs(&dz) < opts.step_tolerance {
                     if max_abs(&f) < opts.stall_tolerance {
@@ -1243,11 +1322,15 @@ fn newton_with<A: AeroModel, J: ForwardDual<N>, const N: usize>(
                 }
                 // Near the solution, Newton converges quadratically: check
                 // the full step with a plain f64 evaluation first, and skip
-                // the Jacobian when it lands.
-                if max_abs(&f) < 1e-4 {
+                // the Jacobian when it lands. "Near" is a residual below
+                // 1e-4, or one that the last full step predicts below it
+                // (`|f_new| ~ k |f|^2`, `k` from that step).
+                let fmax = max_abs(&f);
+                if fmax < 1e-4 || k_quad * fmax * fmax < 1e-4 {
                     let zn = z + dz;
                     let (fnew, rows) = equations_and_rows(ac, sc, setup, par, &zn);
-                    if max_abs(&fnew) < opts.tolerance {
+                    let fnmax = max_abs(&fnew);
+                    if fnmax < opts.tolerance {
                         return Ok(Solved {
                             z: zn,
                             iterations: it + 1,
@@ -1255,13 +1338,64 @@ fn newton_with<A: AeroModel, J: ForwardDual<N>, const N: usize>(
                             rows: Some(rows),
                         });
                     }
+                    // Chord steps: when the full step contracted the
+                    // residual by 100 or more, the Jacobian here is still
+                    // good at `zn` (the chord contracts about as the step
+                    // did), so the next steps reuse it and its factors, each
+                    // with one f64 evaluation and a substitution instead of
+                    // a Jacobian and an elimination; the level trim (W2)
+                    // lands with 2 Jacobians instead of 3, the turn (W3)
+                    // with 3 instead of 4. Each chord step must contract by
+                    // 10 or more, else Newton resumes (with a Jacobian) from
+                    // the best point reached.
+                    if fnmax <= 1e-2 * fmax {
+                        let (mut zc, mut fc, mut fcmax) = (zn, fnew, fnmax);
+                        let mut chords = 0;
+                        for _ in 0..2 {
+                            let Some(dc) = factors.solve(&-fc) else {
+                                break;
+                            };
+                            if !all_finite(dc.as_slice()) {
+                                break;
+                            }
+                            let zt = zc + dc;
+                            let (ft, rows) = equations_and_rows(ac, sc, setup, par, &zt);
+                            let ftmax = max_abs(&ft);
+                            chords += 1;
+                            if ftmax < opts.tolerance {
+                                return Ok(Solved {
+                                    z: zt,
+                                    iterations: it + 1 + chords,
+                                    by: Convergence::Residual,
+                                    rows: Some(rows),
+                                });
+                            }
+                            if !at_most(ftmax, 0.1 * fcmax) {
+                                break;
+                            }
+                            (zc, fc, fcmax) = (zt, ft, ftmax);
+                        }
+                        let (fz, jz) = eval(&zc);
+                        if all_finite(fz.as_slice()) && all_finite(jz.as_slice()) {
+                            step_size = max_abs(&(zc - z));
+                            k_quad = fcmax / (fmax * fmax);
+                            z = zc;
+                            f = fz;
+                            j = jz;
+                            phi = norm2(&f);
+                            accepted = true;
+                        }
+                    }
                 }
-                let mut a = 1.0;
-                for _ in 0..10 {
+                let mut a = if accepted { 0.0 } else { 1.0 };
+                while a > 1e-3 {
                     let zn = z + dz * a;
                     let (fnew, jnew) = eval(&zn);
                     let pn = norm2(&fnew);
                     if pn <= phi * (1.0 - 1e-4 * a) && all_finite(jnew.as_slice()) {
+                        if a == 1.0 {
+                            k_quad = max_abs(&fnew) / (fmax * fmax);
+                        }
                         z = zn;
                         f = fnew;
                         j = jnew;
@@ -1338,7 +1472,10 @@ enum Built {
     S8(Setup<8>),
 }
 
-fn build(cond: &FlightCondition, g: f64, start: &TrimPoint) -> (Built, Params<f64>) {
+/// The setup and parameters of a built-in condition from `start`; `cold`
+/// (no start given) adds the coordinated-turn bank of a turn given by its
+/// rate or load factor (see [`TrimOptions::start`]).
+fn build(cond: &FlightCondition, g: f64, start: &TrimPoint, cold: bool) -> (Built, Params<f64>) {
     use Constraint as C;
     use TrimVariable as T;
     let dynamics = Constraint::DYNAMICS;
@@ -1390,9 +1527,9 @@ fn build(cond: &FlightCondition, g: f64, start: &TrimPoint) -> (Built, Params<f6
                     base.turn_rate = r;
                     // the bank of a coordinated turn, tan(phi) = V psi'
                     // cos(gamma) / g (exact at zero alpha and sideslip),
-                    // as the start: from phi = 0 the turn took one Newton
+                    // as the start: from phi = 0 the turn takes one Newton
                     // iteration more
-                    if base.phi == 0.0 {
+                    if cold {
                         base.phi = (cond.airspeed * r * cond.gamma.cos() / g).atan();
                     }
                     (Rule::None, T::Phi)
@@ -1407,7 +1544,7 @@ fn build(cond: &FlightCondition, g: f64, start: &TrimPoint) -> (Built, Params<f6
                 TurnSpec::LoadFactor(n) => {
                     load_factor = n;
                     // likewise tan(phi) = sqrt(n^2 - 1) (cos(phi) = 1/n)
-                    if base.phi == 0.0 {
+                    if cold {
                         base.phi = (n * n - 1.0).max(0.0).sqrt().atan();
                     }
                     (Rule::TurnFromLoadFactor, T::Phi)
@@ -1475,7 +1612,7 @@ pub fn trim<A: AeroModel + ModelChecks>(
     // the air data have no derivative at (or near) zero airspeed
     ac.aero.check_airspeed(cond.airspeed)?;
     let start = opts.start.unwrap_or_default();
-    let (built, par) = build(cond, ac.g, &start);
+    let (built, par) = build(cond, ac.g, &start, opts.start.is_none());
     // the condition goes into the result where it is built (setting it
     // afterwards moved the whole result once more)
     let c = Some(*cond);
@@ -1752,7 +1889,7 @@ pub fn tangent<A: AeroModel>(
         field: "condition".into(),
         reason: "a general-form trim: use tangent_general with its spec".into(),
     })?;
-    let (built, mut par) = build(&cond, ac.g, &result.point);
+    let (built, mut par) = build(&cond, ac.g, &result.point, false);
     match built {
         Built::S3(s) => {
             fix_base(&mut par, &s, &result.point);
@@ -1901,7 +2038,7 @@ pub fn trim_jacobian<A: AeroModel, const N: usize>(
     z: &SVector<f64, N>,
 ) -> Result<(SVector<f64, N>, SMatrix<f64, N, N>)> {
     cond.validate()?;
-    let (built, par) = build(cond, ac.g, &TrimPoint::default());
+    let (built, par) = build(cond, ac.g, &TrimPoint::default(), false);
     let rho = atmosphere::density_checked(cond.altitude)?;
     let rigid = ac.at_density(rho);
     let sc = RowScale::of(&ac.mass)?;
@@ -1939,6 +2076,7 @@ pub fn free_variables(cond: &FlightCondition) -> Vec<TrimVariable> {
         cond,
         crate::gravity::STANDARD_GRAVITY,
         &TrimPoint::default(),
+        false,
     );
     match &built {
         Built::S3(s) => s.free.to_vec(),

@@ -88,8 +88,20 @@ fn w2_level_trim_matches_the_bench() {
 
 #[test]
 fn w3_coordinated_turn_matches_the_bench() {
+    // from the library's start (the coordinated-turn bank) and from the
+    // bench start exactly (phi = 0)
+    let bench_start = TrimOptions {
+        start: Some(TrimPoint::default()),
+        ..opts()
+    };
+    for o in [opts(), bench_start] {
+        w3_from(&o);
+    }
+}
+
+fn w3_from(o: &TrimOptions) {
     let ac = trainer();
-    let r = trim(&ac, &FlightCondition::turn_rate(60.0, 1000.0, 0.1), &opts()).unwrap();
+    let r = trim(&ac, &FlightCondition::turn_rate(60.0, 1000.0, 0.1), o).unwrap();
     assert_converged(&r);
     let p = &r.point;
     let got = [
