@@ -35,6 +35,12 @@
 //!   (`ca = cos(alpha)`, `sb = sin(beta)`, ...); `CY` is then the
 //!   wind-axis (crosswind) coefficient.
 //!
+//! The sines and cosines are taken from the velocity without a
+//! trigonometric call, by the identities `(sin alpha, cos alpha) = (W, U) /
+//! sqrt(U^2 + W^2)` and `(sin beta, cos beta) = (V, sqrt(U^2 + W^2)) / V_a`
+//! (exact for `alpha = atan2(W, U)`, `beta = asin(V / V_a)`; the values agree
+//! with `sin(alpha)`, ... to rounding, and so do their derivatives).
+//!
 //! Moments about G (N m), body axes: `L = qbar S b Cl`, `M = qbar S c Cm`,
 //! `N = qbar S b Cn`.
 //!
@@ -136,7 +142,7 @@ use crate::equations::{InputVector, RigidAircraft};
 use crate::error::{Error, Result};
 use crate::gravity::STANDARD_GRAVITY;
 use crate::rigid_body::{cross, MassProperties};
-use crate::scalar::{lift, sin_cos, Scalar};
+use crate::scalar::{lift, Scalar};
 use crate::stability_derivatives::Geometry;
 use nalgebra::Vector3;
 use std::path::Path;
@@ -955,13 +961,21 @@ impl AeroModel for BuildUp {
         let [cl, cd, cy, croll, cm, cn] = self.coefficients(vars);
         let g = &self.geometry;
         let qs = st.qbar * g.s;
-        let (sa, ca) = sin_cos(vars[Variable::Alpha.index()]);
+        // sin and cos of alpha = atan2(W, U) and beta = asin(V / V_a) by
+        // the identities of the module docs (no library call; the velocity
+        // was itself built from sin and cos of alpha in a trim, so this
+        // was the same call a second time per evaluation)
+        let (u, v, w) = (air.v[0], air.v[1], air.v[2]);
+        let uw = (u * u + w * w).sqrt();
+        let inv_uw = uw.recip();
+        let (sa, ca) = (w * inv_uw, u * inv_uw);
         let force = match self.rotation {
             WindToBody::Alpha => {
                 Vector3::new(qs * (cl * sa - cd * ca), qs * cy, qs * (-cd * sa - cl * ca))
             }
             WindToBody::AlphaBeta => {
-                let (sb, cb) = sin_cos(vars[Variable::Beta.index()]);
+                let inv_va = st.airspeed.recip();
+                let (sb, cb) = (v * inv_va, uw * inv_va);
                 Vector3::new(
                     qs * (cl * sa - cd * ca * cb - cy * ca * sb),
                     qs * (cy * cb - cd * sb),
