@@ -399,35 +399,17 @@ pub fn linearize_rigid_fast<A: AeroModel>(
     let j = ac.mass.inertia();
     let e0 = Vector3::new(x0[state::PHI], x0[state::THETA], x0[state::PSI]);
     let s = crate::kinematics::s321(&e0);
-    // the result is filled in place (returning five matrices built apart
-    // would copy 2.5 kB)
-    let mut lin = Linearization {
-        states: crate::equations::state::NAMES,
-        inputs: crate::equations::input::NAMES,
-        m: SMatrix::zeros(),
-        k: SMatrix::zeros(),
-        u: SMatrix::zeros(),
-        a: SMatrix::zeros(),
-        b: SMatrix::zeros(),
-    };
-    let (m, k, uu) = (&mut lin.m, &mut lin.k, &mut lin.u);
-    for (i, di) in d.iter().enumerate() {
-        for c in 0..3 {
-            m[(i, c)] = di[c];
-        }
-        for c in 0..N_STATES {
-            k[(i, c)] = di[3 + c];
-        }
-        for c in 0..4 {
-            uu[(i, c)] = -di[12 + c];
-        }
-    }
-    for r in 0..3 {
-        for c in 0..3 {
-            m[(3 + r, 3 + c)] = j[(r, c)];
-            m[(6 + r, 6 + c)] = s[(r, c)];
-        }
-    }
+    // Every matrix is built from its values (`from_fn`), not zeroed and
+    // then filled: zeroing the 2.5 kB of the five matrices first was a
+    // twentieth of the linearization.
+    // M = [[F, 0, 0], [G, J, 0], [0, 0, S]]: its first three columns from
+    // the v' seeds (all rows), J and S321(e0) exactly
+    let m = SMatrix::<f64, N_STATES, N_STATES>::from_fn(|r, c| match (r / 3, c / 3) {
+        (_, 0) => d[r][c],
+        (1, 1) => j[(r - 3, c - 3)],
+        (2, 2) => s[(r - 6, c - 6)],
+        _ => 0.0,
+    });
     // block solve
     let fblk = Matrix3::from_fn(|r, c| d[r][c]);
     let g = Matrix3::from_fn(|r, c| d[3 + r][c]);
@@ -439,9 +421,9 @@ pub fn linearize_rigid_fast<A: AeroModel>(
         .try_inverse()
         .filter(|fi| norm1(&fblk) * norm1(fi) < 1e14)
         .ok_or_else(|| Error::SingularMass {
-            condition: diagnose_mass_matrix(m)
+            condition: diagnose_mass_matrix(&m)
                 .unwrap_or_else(|| "force block of M is singular".into()),
-            cond: mass_condition(m, ac.mass.m),
+            cond: mass_condition(&m, ac.mass.m),
         })?;
     let jinv = j
         .try_inverse()
@@ -466,22 +448,18 @@ pub fn linearize_rigid_fast<A: AeroModel>(
             x1[0], x1[1], x1[2], x2[0], x2[1], x2[2], x3[0], x3[1], x3[2],
         ]
     };
-    let a = &mut lin.a;
-    for c in 0..N_STATES {
-        // A = -M^-1 K
-        let col = solve_col(3 + c, -1.0);
-        for (i, v) in col.iter().enumerate() {
-            a[(i, c)] = *v;
-        }
-    }
-    let b = &mut lin.b;
-    for c in 0..4 {
-        // B = M^-1 U, U = -dF/du
-        let col = solve_col(12 + c, -1.0);
-        for (i, v) in col.iter().enumerate() {
-            b[(i, c)] = *v;
-        }
-    }
+    // A = -M^-1 K (the x seeds, 3..12) and B = M^-1 U with U = -dF/du (the
+    // u seeds, 12..16): both are -M^-1 times the seeded columns
+    let cols: [[f64; N_STATES]; N_STATES + 4] = std::array::from_fn(|c| solve_col(3 + c, -1.0));
+    let lin = Linearization {
+        states: crate::equations::state::NAMES,
+        inputs: crate::equations::input::NAMES,
+        m,
+        k: SMatrix::from_fn(|r, c| d[r][3 + c]),
+        u: SMatrix::from_fn(|r, c| -d[r][12 + c]),
+        a: SMatrix::from_fn(|r, c| cols[c][r]),
+        b: SMatrix::from_fn(|r, c| cols[N_STATES + c][r]),
+    };
     // a non-finite entry of M, K or U propagates into A or B
     check_finite("A", &lin.a)?;
     check_finite("B", &lin.b)?;
