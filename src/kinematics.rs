@@ -73,7 +73,13 @@ pub fn s321_times<D: Scalar>(t: &EulerTrig<D>, ed: &Vector3<D>) -> Vector3<D> {
 /// ```
 /// Defined for every attitude (no singularity).
 pub fn s321<D: Scalar>(e: &Vector3<D>) -> Matrix3<D> {
-    let EulerTrig { sf, cf, st, ct } = EulerTrig::of(e);
+    s321_of(&EulerTrig::of(e))
+}
+
+/// [`s321`] (2.5) from the sines and cosines of `phi` and `theta` (for a
+/// caller that has them already).
+pub fn s321_of<D: Scalar>(t: &EulerTrig<D>) -> Matrix3<D> {
+    let EulerTrig { sf, cf, st, ct } = *t;
     let z = D::zero();
     let o = D::one();
     Matrix3::new(o, z, -st, z, cf, ct * sf, z, -sf, ct * cf)
@@ -82,7 +88,12 @@ pub fn s321<D: Scalar>(e: &Vector3<D>) -> Matrix3<D> {
 /// Check that the Euler kinematics can be inverted at pitch angle `theta`
 /// (rad): `|cos theta| >= 1e-8`, else [`Error::EulerSingularity`].
 pub fn check_theta(theta: f64) -> Result<()> {
-    let c = theta.cos().abs();
+    check_theta_cos(theta, theta.cos())
+}
+
+/// [`check_theta`] with `cos(theta)` supplied.
+fn check_theta_cos(theta: f64, cos_theta: f64) -> Result<()> {
+    let c = cos_theta.abs();
     if !theta.is_finite() {
         return Err(Error::InvalidParameter {
             field: "theta".into(),
@@ -109,8 +120,15 @@ pub fn check_theta(theta: f64) -> Result<()> {
 /// Singular at `theta = +-90 deg`: returns [`Error::EulerSingularity`] when
 /// `|cos theta| < 1e-8`, never an infinite or huge finite matrix.
 pub fn s321_inv<D: Scalar>(e: &Vector3<D>) -> Result<Matrix3<D>> {
-    check_theta(e[THETA].re())?;
-    let EulerTrig { sf, cf, st, ct } = EulerTrig::of(e);
+    s321_inv_of(e[THETA], &EulerTrig::of(e))
+}
+
+/// [`s321_inv`] (2.3) from `theta` (rad) and the sines and cosines of `phi`
+/// and `theta`, which must be those of the same attitude; the singularity
+/// test uses their `cos(theta)`.
+pub fn s321_inv_of<D: Scalar>(theta: D, t: &EulerTrig<D>) -> Result<Matrix3<D>> {
+    check_theta_cos(theta.re(), t.ct.re())?;
+    let EulerTrig { sf, cf, st, ct } = *t;
     let tt = st / ct;
     let z = D::zero();
     let o = D::one();

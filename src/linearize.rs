@@ -380,7 +380,15 @@ pub fn linearize_rigid_fast<A: AeroModel>(
 ) -> Result<Linearization<N_STATES, 4>> {
     use crate::equations::state;
     type D = DualSVec64<FAST_DIRS>;
-    let xd0 = reference_xdot(x0)?;
+    // the sines and cosines of the attitude once, for x0' = (0, 0, 0, 0, 0,
+    // 0, S321^-1 omega0) (as `reference_xdot`, same operations), S321 and
+    // S321^-1
+    let e0 = Vector3::new(x0[state::PHI], x0[state::THETA], x0[state::PSI]);
+    let trig = crate::kinematics::EulerTrig::of(&e0);
+    let sinv = crate::kinematics::s321_inv_of(e0[crate::kinematics::THETA], &trig)?;
+    let mut xd0 = SVector::<f64, N_STATES>::zeros();
+    xd0.fixed_rows_mut::<3>(state::PHI)
+        .copy_from(&(sinv * Vector3::new(x0[state::P], x0[state::Q], x0[state::R])));
     let mut xd = SVector::<D, N_STATES>::from_fn(|i, _| D::from_re(xd0[i]));
     for k in 0..3 {
         xd[state::U + k] = D::from_re(xd0[state::U + k]).derivative(k);
@@ -390,15 +398,12 @@ pub fn linearize_rigid_fast<A: AeroModel>(
     let f = residual(ac, &xd, &x, &u);
     // The derivative parts, read straight out of the duals (row-major
     // arrays: no nalgebra views or iterators on the hot path).
-    let mut d = [[0.0f64; FAST_DIRS]; N_STATES];
-    for (row, fi) in d.iter_mut().zip(f.iter()) {
-        if let Derivative(Some(e)) = &fi.eps {
-            row.copy_from_slice(e.as_slice());
-        }
-    }
+    let d: [[f64; FAST_DIRS]; N_STATES] = std::array::from_fn(|i| match &f[i].eps {
+        Derivative(Some(e)) => (*e).into(),
+        Derivative(None) => [0.0; FAST_DIRS],
+    });
     let j = ac.mass.inertia();
-    let e0 = Vector3::new(x0[state::PHI], x0[state::THETA], x0[state::PSI]);
-    let s = crate::kinematics::s321(&e0);
+    let s = crate::kinematics::s321_of(&trig);
     // Every matrix is built from its values (`from_fn`), not zeroed and
     // then filled: zeroing the 2.5 kB of the five matrices first was a
     // twentieth of the linearization.
@@ -428,7 +433,6 @@ pub fn linearize_rigid_fast<A: AeroModel>(
     let jinv = j
         .try_inverse()
         .ok_or_else(|| sing("the inertia J is singular".into()))?;
-    let sinv = crate::kinematics::s321_inv(&e0)?;
     // `M^-1 r` for one column `r`: x1 = F^-1 r1, x2 = J^-1 (r2 - G x1),
     // x3 = S^-1 r3, each 3x3 product written out.
     let mv = |a: &Matrix3<f64>, v: [f64; 3]| -> [f64; 3] {
@@ -451,7 +455,17 @@ pub fn linearize_rigid_fast<A: AeroModel>(
     // A = -M^-1 K (the x seeds, 3..12) and B = M^-1 U with U = -dF/du (the
     // u seeds, 12..16): both are -M^-1 times the seeded columns
     let cols: [[f64; N_STATES]; N_STATES + 4] = std::array::from_fn(|c| solve_col(3 + c, -1.0));
-    let lin = Linearization {
+    // a non-finite entry of M, K or U propagates into A or B; `cols` holds
+    // A then B column by column, as their storage (checked before the
+    // result is built, so that it is built in place)
+    let (ca, cb) = cols.split_at(N_STATES);
+    if !all_finite(ca.as_flattened()) {
+        return Err(non_finite("A", ca.as_flattened(), N_STATES));
+    }
+    if !all_finite(cb.as_flattened()) {
+        return Err(non_finite("B", cb.as_flattened(), N_STATES));
+    }
+    Ok(Linearization {
         states: crate::equations::state::NAMES,
         inputs: crate::equations::input::NAMES,
         m,
@@ -459,11 +473,7 @@ pub fn linearize_rigid_fast<A: AeroModel>(
         u: SMatrix::from_fn(|r, c| -d[r][12 + c]),
         a: SMatrix::from_fn(|r, c| cols[c][r]),
         b: SMatrix::from_fn(|r, c| cols[N_STATES + c][r]),
-    };
-    // a non-finite entry of M, K or U propagates into A or B
-    check_finite("A", &lin.a)?;
-    check_finite("B", &lin.b)?;
-    Ok(lin)
+    })
 }
 
 /// A second, independent derivation of `A` and `B` for a rigid aircraft:
