@@ -454,7 +454,11 @@ pub fn linearize_rigid_fast<A: AeroModel>(
     };
     // A = -M^-1 K (the x seeds, 3..12) and B = M^-1 U with U = -dF/du (the
     // u seeds, 12..16): both are -M^-1 times the seeded columns
-    let cols: [[f64; N_STATES]; N_STATES + 4] = std::array::from_fn(|c| solve_col(3 + c, -1.0));
+    // (filled in a loop: `array::from_fn` built it aside and copied it)
+    let mut cols = [[0.0f64; N_STATES]; N_STATES + 4];
+    for (c, col) in cols.iter_mut().enumerate() {
+        *col = solve_col(3 + c, -1.0);
+    }
     // a non-finite entry of M, K or U propagates into A or B; `cols` holds
     // A then B column by column, as their storage (checked before the
     // result is built, so that it is built in place)
