@@ -971,7 +971,8 @@ fn equations_and_rows<D: Scalar, A: AeroModel, const N: usize>(
     for k in 0..N {
         out[k] = match setup.eqs[k] {
             Constraint::Dynamics(i) => f[i],
-            Constraint::ClimbRate => climb_rate_trig(&x, &trig) - p.airspeed * par.gamma.sin(),
+            // (`sin_cos` skips the library call at gamma = 0, bit-identical)
+            Constraint::ClimbRate => climb_rate_trig(&x, &trig) - p.airspeed * sin_cos(par.gamma).0,
             Constraint::LateralLoadFactor => lateral_load(&x, &xd, ac.g, &trig),
         };
     }
@@ -1757,7 +1758,10 @@ fn finish<A: AeroModel + ModelChecks, const N: usize>(
     opts: &TrimOptions,
     condition: Option<FlightCondition>,
 ) -> Result<TrimResult> {
-    let (x, xd, u) = p.state();
+    // sines and cosines of the attitude once, for the state and the climb
+    // rate
+    let trig = EulerTrig::of(&p.euler());
+    let (x, xd, u) = p.state_with(&trig);
     let f = match solved.rows {
         Some(rows) => rows,
         None => sc.apply(&residual(rigid, &xd, &x, &u)),
@@ -1779,7 +1783,7 @@ fn finish<A: AeroModel + ModelChecks, const N: usize>(
         rho,
     };
     let has = |c: Constraint| setup.eqs.contains(&c);
-    let climb = climb_rate(&x) - p.airspeed * par.gamma.sin();
+    let climb = climb_rate_trig(&x, &trig) - p.airspeed * sin_cos(par.gamma).0;
     if has(Constraint::ClimbRate) || setup.theta_from_gamma {
         res.push("climb_rate", "m/s", climb);
     }
