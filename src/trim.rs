@@ -2,8 +2,12 @@
 //! aircraft, found by Newton's method (with backtracking, and a
 //! Levenberg-Marquardt step as fallback) on the residual `F(x', x, u)` of
 //! (2.36), with the exact Jacobian of the residual with respect to the
-//! unknowns from static vector dual numbers (`DualSVec64<N>`, seeded by
-//! hand; nothing is allocated in the loop).
+//! unknowns from static vector dual numbers (`DualSVec64<N>`, or
+//! [`crate::jet::Jet64`] for 3 unknowns, seeded by hand; nothing is
+//! allocated in the loop). Near the solution a full step that contracts the
+//! residual 100-fold is followed by up to two chord steps, which reuse the
+//! last Jacobian and its factors with one real evaluation each (each must
+//! contract the residual 10-fold, else Newton resumes with a new Jacobian).
 //!
 //! # The trim variables and the state they give
 //!
@@ -701,7 +705,8 @@ pub struct TrimResult {
     pub residual: Residuals,
     /// The largest absolute residual.
     pub max_residual: f64,
-    /// Newton iterations made.
+    /// Newton iterations made, chord steps (which reuse the last Jacobian)
+    /// included.
     pub iterations: usize,
     /// Why it stopped.
     pub converged_by: Convergence,
