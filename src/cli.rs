@@ -274,12 +274,10 @@ impl Command {
                 })
             }
             Command::Sensitivities(a) => {
-                if a.flight.twelve_state {
-                    return Err(Error::InvalidParameter {
-                        field: "--twelve-state".into(),
-                        reason: "sensitivities are those of the decoupled 9-state forms; the 12-state model is for `linearize` and `modes`".into(),
-                    });
-                }
+                refuse_twelve_state(
+                    &a.flight,
+                    "sensitivities are those of the decoupled 9-state forms",
+                )?;
                 let ac = derivative_or_trimmed(&a.file, &a.flight)?;
                 modes::sensitivities_text(&ac, a.top)
             }
@@ -307,12 +305,20 @@ impl Command {
             Command::Tf(a) => tools::tf(a),
             Command::Plot(a) => tools::plot(a).map_err(|f| f.error),
             Command::Trim(a) => {
+                refuse_twelve_state(
+                    &a.flight,
+                    "a trim is the same for the 9- and the 12-state model (linearize or modes it with --twelve-state)",
+                )?;
                 let ac = flight::load_nonlinear(&a.file)?;
                 let cond = a.flight.condition()?;
                 flight::trim_output(&ac, &cond, a.format == OutputFormat::Json)
             }
             Command::Sweep(a) => flight::sweep_cmd(a),
             Command::Derivatives(a) => {
+                refuse_twelve_state(
+                    &a.flight,
+                    "the stability derivatives are those of the chapter's 9-state form (2.65-2.89)",
+                )?;
                 let ac = flight::load_nonlinear(&a.file)?;
                 let cond = a.flight.condition()?;
                 flight::derivatives_cmd(&ac, &cond, a.out.as_deref())
@@ -333,6 +339,20 @@ impl Command {
             }),
         }
     }
+}
+
+/// `--twelve-state` given to a command it does not apply to: a usage error
+/// naming the flag and why (it was ignored silently before).
+fn refuse_twelve_state(flight: &flight::FlightArgs, why: &str) -> Result<()> {
+    if flight.twelve_state {
+        return Err(Error::InvalidParameter {
+            field: "--twelve-state".into(),
+            reason: format!(
+                "{why}; the 12-state model is for `linearize` and `modes` (and `plot poles`)"
+            ),
+        });
+    }
+    Ok(())
 }
 
 /// The file of a `--twelve-state` run: it must be a nonlinear aircraft (the

@@ -221,6 +221,30 @@ fn modes_of_the_twelve_state_model() {
     }
 }
 
+/// `--twelve-state` where it does not apply is a usage error naming it
+/// (`trim` and `derivatives` ignored it silently before).
+#[test]
+fn twelve_state_is_refused_where_it_does_not_apply() {
+    for cmd in ["trim", "derivatives", "sensitivities"] {
+        let args = [
+            cmd,
+            "aircraft/trainer.toml",
+            "--speed",
+            "60",
+            "--twelve-state",
+        ];
+        let (code, out, err) = run(&args);
+        assert_eq!(code, 2, "{args:?}: {out}{err}");
+        assert!(out.is_empty(), "{out}");
+        assert!(err.contains("--twelve-state"), "{err}");
+        assert!(err.contains("`linearize` and `modes`"), "{err}");
+        // without the flag the same command runs
+        let (code, out, err) = run(&args[..4]);
+        assert_eq!(code, 0, "{cmd}: {err}");
+        assert!(!out.is_empty());
+    }
+}
+
 #[test]
 fn twelve_state_needs_a_nonlinear_aircraft() {
     for args in [

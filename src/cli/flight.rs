@@ -52,7 +52,8 @@ pub struct FlightArgs {
     #[arg(long)]
     pub zero_sideslip: bool,
     /// Linearize the 12-state model (the 9 states plus north, east, down
-    /// position, density following altitude: the height mode appears).
+    /// position, density following altitude: the height mode appears); for
+    /// `linearize`, `modes` and `plot poles` only (elsewhere a usage error).
     #[arg(long)]
     pub twelve_state: bool,
 }
