@@ -276,11 +276,17 @@ fn non_finite(name: &str, column_major: &[f64], rows: usize) -> Error {
 pub fn reference_xdot(x0: &SVector<f64, N_STATES>) -> Result<SVector<f64, N_STATES>> {
     use crate::equations::state;
     let e = Vector3::new(x0[state::PHI], x0[state::THETA], x0[state::PSI]);
+    Ok(xdot_with(x0, &crate::kinematics::s321_inv(&e)?))
+}
+
+/// [`reference_xdot`] with `S321(e0)^-1` supplied: `e' = S321^-1 omega0`
+/// (2.2), everything else zero.
+fn xdot_with(x0: &SVector<f64, N_STATES>, sinv: &Matrix3<f64>) -> SVector<f64, N_STATES> {
+    use crate::equations::state;
     let om = Vector3::new(x0[state::P], x0[state::Q], x0[state::R]);
-    let ed = euler_rates(&e, &om)?;
     let mut xd = SVector::<f64, N_STATES>::zeros();
-    xd.fixed_rows_mut::<3>(state::PHI).copy_from(&ed);
-    Ok(xd)
+    xd.fixed_rows_mut::<3>(state::PHI).copy_from(&(sinv * om));
+    xd
 }
 
 /// Names the physical condition that makes the rigid aircraft's `M` singular.
@@ -386,9 +392,7 @@ pub fn linearize_rigid_fast<A: AeroModel>(
     let e0 = Vector3::new(x0[state::PHI], x0[state::THETA], x0[state::PSI]);
     let trig = crate::kinematics::EulerTrig::of(&e0);
     let sinv = crate::kinematics::s321_inv_of(e0[crate::kinematics::THETA], &trig)?;
-    let mut xd0 = SVector::<f64, N_STATES>::zeros();
-    xd0.fixed_rows_mut::<3>(state::PHI)
-        .copy_from(&(sinv * Vector3::new(x0[state::P], x0[state::Q], x0[state::R])));
+    let xd0 = xdot_with(x0, &sinv);
     let mut xd = SVector::<D, N_STATES>::from_fn(|i, _| D::from_re(xd0[i]));
     for k in 0..3 {
         xd[state::U + k] = D::from_re(xd0[state::U + k]).derivative(k);

@@ -1048,17 +1048,32 @@ impl<const N: usize> Factors<N> {
                 *yi -= lki * yk;
             }
         }
-        let mut out = [0.0f64; N];
-        for k in (0..N).rev() {
-            let r = self.order[k];
-            let mut acc = y[r];
-            for (mrj, oj) in self.m[r][k + 1..].iter().zip(out[k + 1..].iter()) {
-                acc -= mrj * oj;
-            }
-            out[k] = acc / self.m[r][k];
-        }
-        Some(SVector::from_column_slice(&out))
+        Some(SVector::from_column_slice(&back_substitute(
+            &self.m,
+            &self.order,
+            &y,
+        )))
     }
+}
+
+/// Back substitution through rows eliminated in place: `out[k]` from row
+/// `order[k]`, which holds pivot `k` and the upper factor right of it.
+#[inline(always)]
+fn back_substitute<const N: usize>(
+    m: &[[f64; N]; N],
+    order: &[usize; N],
+    y: &[f64; N],
+) -> [f64; N] {
+    let mut out = [0.0f64; N];
+    for k in (0..N).rev() {
+        let r = order[k];
+        let mut acc = y[r];
+        for (mrj, oj) in m[r][k + 1..].iter().zip(out[k + 1..].iter()) {
+            acc -= mrj * oj;
+        }
+        out[k] = acc / m[r][k];
+    }
+    out
 }
 
 /// [`solve_linear`], keeping the factors in `keep` for [`Factors::solve`]
@@ -1142,15 +1157,7 @@ fn solve_keeping<const N: usize>(
             }
         }
     }
-    let mut out = [0.0f64; N];
-    for k in (0..N).rev() {
-        let r = order[k];
-        let mut acc = x[r];
-        for jj in k + 1..N {
-            acc -= m[r][jj] * out[jj];
-        }
-        out[k] = acc / m[r][k];
-    }
+    let out = back_substitute(&m, &order, &x);
     keep.m = m;
     keep.l = lc;
     keep.order = order;
