@@ -100,11 +100,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                         black_box(&r);
                     }
                     "W2" => {
-                        let r = trim(&ac, black_box(&w2c), &opts);
+                        let r = trim(black_box(&ac), black_box(&w2c), black_box(&opts));
                         black_box(&r);
                     }
                     "W3" => {
-                        let r = trim(&ac, black_box(&w3c), &opts);
+                        let r = trim(black_box(&ac), black_box(&w3c), black_box(&opts));
                         black_box(&r);
                     }
                     _ => {
@@ -154,7 +154,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     );
     let w2_ns = median_ns(
         || {
-            let r = trim(&ac, black_box(&w2c), &opts);
+            let r = trim(black_box(&ac), black_box(&w2c), black_box(&opts));
             black_box(&r);
         },
         n / 4,
@@ -166,7 +166,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let t = trim(&ac, &w3c, o)?;
         let ns = median_ns(
             || {
-                let r = trim(&ac, black_box(&w3c), o);
+                let r = trim(black_box(&ac), black_box(&w3c), black_box(o));
                 black_box(&r);
             },
             n / 8,

@@ -1008,18 +1008,23 @@ fn solve_linear<const N: usize>(
 
 /// The factors of a Newton matrix kept for more right-hand sides (the
 /// chord steps): for 3 unknowns the matrix itself (solved in closed form by
-/// [`solve3`] each time), otherwise the LU factors of [`solve_keeping`].
+/// [`solve3`] each time), otherwise the factors of [`solve_keeping`]'s
+/// elimination.
 struct Factors<const N: usize> {
     /// `N == 3`: the matrix.
     a3: Matrix3<f64>,
-    /// The eliminated rows: row `order[k]` holds pivot `k` and the upper
-    /// factor right of it (the entries left of it are dead).
+    /// The eliminated rows in pivot order: row `k` holds the (scaled) upper
+    /// factor from column `k` on; the entries left of it are dead.
     m: [[f64; N]; N],
-    /// The multipliers by column: `l[k][i]` eliminated column `k` from row
-    /// `i` (zero for the rows eliminated before).
+    /// `l[i][k]`: the entry of row `i` (pivot order) in column `k` when
+    /// pivot `k` eliminated it; swapped with its row.
     l: [[f64; N]; N],
-    /// `order[k]`: the row of pivot `k`.
-    order: [usize; N],
+    /// The pivots as they were used, `p_k`.
+    piv: [f64; N],
+    /// `1 / m[k][k]`.
+    inv: [f64; N],
+    /// `perm[k]`: the original row of pivot row `k`.
+    perm: [usize; N],
 }
 
 impl<const N: usize> Factors<N> {
@@ -1028,7 +1033,9 @@ impl<const N: usize> Factors<N> {
             a3: Matrix3::zeros(),
             m: [[0.0; N]; N],
             l: [[0.0; N]; N],
-            order: [0; N],
+            piv: [0.0; N],
+            inv: [0.0; N],
+            perm: [0; N],
         }
     }
 
@@ -1039,39 +1046,36 @@ impl<const N: usize> Factors<N> {
             let x = solve3(&self.a3, &[b[0], b[1], b[2]])?;
             return Some(SVector::from_fn(|i, _| x[i]));
         }
-        // the row operations of the elimination on b, whole rows as there
+        // the row operations of the elimination on b
         let mut y = [0.0f64; N];
-        y.copy_from_slice(b.as_slice());
-        for (k, lk) in self.l.iter().enumerate() {
-            let yk = y[self.order[k]];
-            for (yi, lki) in y.iter_mut().zip(lk.iter()) {
-                *yi -= lki * yk;
+        for (yk, &r) in y.iter_mut().zip(self.perm.iter()) {
+            *yk = b[r];
+        }
+        for k in 0..N {
+            let (yk, p) = (y[k], self.piv[k]);
+            for i in k + 1..N {
+                y[i] = p * y[i] - self.l[i][k] * yk;
             }
         }
         Some(SVector::from_column_slice(&back_substitute(
-            &self.m,
-            &self.order,
-            &y,
+            &self.m, &self.inv, &y,
         )))
     }
 }
 
-/// Back substitution through rows eliminated in place: `out[k]` from row
-/// `order[k]`, which holds pivot `k` and the upper factor right of it.
+/// Back substitution through the eliminated rows (pivot order), by
+/// columns: `out[k] = r[k] / m[k][k]`, then column `k` leaves the rows
+/// above (whole columns, a constant trip count).
 #[inline(always)]
-fn back_substitute<const N: usize>(
-    m: &[[f64; N]; N],
-    order: &[usize; N],
-    y: &[f64; N],
-) -> [f64; N] {
+fn back_substitute<const N: usize>(m: &[[f64; N]; N], inv: &[f64; N], y: &[f64; N]) -> [f64; N] {
     let mut out = [0.0f64; N];
+    let mut r = *y;
     for k in (0..N).rev() {
-        let r = order[k];
-        let mut acc = y[r];
-        for (mrj, oj) in m[r][k + 1..].iter().zip(out[k + 1..].iter()) {
-            acc -= mrj * oj;
+        let o = r[k] * inv[k];
+        out[k] = o;
+        for (ri, mi) in r.iter_mut().zip(m.iter()) {
+            *ri -= mi[k] * o;
         }
-        out[k] = acc / m[r][k];
     }
     out
 }
@@ -1091,76 +1095,96 @@ fn solve_keeping<const N: usize>(
         keep.a3 = a.fixed_view::<3, 3>(0, 0).into_owned();
         return Some(SVector::from_fn(|i, _| x[i]));
     }
-    // Row-major copies on the stack: plain arrays index without the
-    // overhead of nalgebra's (row, column) indexing.
-    let mut m = [[0.0f64; N]; N];
-    let mut x = [0.0f64; N];
-    // the largest |a_ij| as N independent column maxima (one serial chain
-    // of N^2 `max` was a fifth of the solve); a NaN or an infinity refuses
-    // the system outright
+    // a NaN or an infinity refuses the system outright
     if !all_finite(a.as_slice()) {
         return None;
     }
-    let mut colmax = [0.0f64; N];
-    for i in 0..N {
-        for (jj, (mij, cm)) in m[i].iter_mut().zip(colmax.iter_mut()).enumerate() {
-            *mij = a[(i, jj)];
-            let v = mij.abs();
-            *cm = if v > *cm { v } else { *cm };
+    // Row-major copy on the stack (plain arrays index without nalgebra's
+    // (row, column) overhead), and the largest |a_ij| as N independent row
+    // maxima (one serial chain of N^2 `max` was a fifth of the solve).
+    let s = a.as_slice();
+    let mut m = [[0.0f64; N]; N];
+    let mut rowmax = [0.0f64; N];
+    for j in 0..N {
+        for i in 0..N {
+            let v = s[j * N + i];
+            m[i][j] = v;
+            let av = v.abs();
+            rowmax[i] = if av > rowmax[i] { av } else { rowmax[i] };
         }
-        x[i] = b[i];
     }
-    let amax = colmax
+    let amax = rowmax
         .iter()
         .fold(0.0f64, |acc, &v| if v > acc { v } else { acc });
     if amax == 0.0 {
         return None;
     }
-    // Rows are eliminated in place, in pivot order, without swapping
-    // them: `order[k]` is the row that holds pivot `k`. Every update runs
-    // over the whole row (a constant trip count, which the compiler turns
-    // into one vector operation per row); the entries left of the pivot
-    // column are dead and never read. This took about 150 ns for the 8x8
-    // turn trim, against about 210 ns for the swapping elimination over
-    // the shrinking row tails (same arithmetic on the live entries).
-    let mut done = [false; N];
-    let mut order = [0usize; N];
-    // the multipliers by column (a contiguous store per pivot: storing
-    // them by row cost a third more time)
-    let mut lc = [[0.0f64; N]; N];
-    for (k, ok) in order.iter_mut().enumerate() {
-        let mut piv = N;
-        let mut pmax = 0.0;
-        for (i, row) in m.iter().enumerate() {
+    // Gaussian elimination with partial pivoting, without divisions: pivot
+    // `p_k` turns every row below into `p_k row_i - m_ik row_k`, which is
+    // `p_k` times the usual update. All remaining rows carry the same
+    // factor `c_k = p_0 ... p_k`, so the pivot search compares them as
+    // usual and the solution is unchanged (a row's scale does not matter);
+    // the division by the pivot, the longest latency in the chain from one
+    // pivot to the next, is gone. The pivot test is relative, `|p_k| >
+    // 1e-14 max|a_ij| c_(k-1)`, and an overflow or underflow of the factor
+    // (far beyond any trim's Jacobian) is caught by the finite test of the
+    // solution, where the caller falls back to Levenberg-Marquardt.
+    let mut x = [0.0f64; N];
+    x.copy_from_slice(b.as_slice());
+    let mut perm = [0usize; N];
+    for (k, p) in perm.iter_mut().enumerate() {
+        *p = k;
+    }
+    let mut piv = [0.0f64; N];
+    let mut l = [[0.0f64; N]; N];
+    let mut tol = 1e-14 * amax;
+    for k in 0..N {
+        let mut p = k;
+        let mut pv = m[k][k].abs();
+        for (i, row) in m.iter().enumerate().skip(k + 1) {
             let v = row[k].abs();
-            if !done[i] && v > pmax {
-                piv = i;
-                pmax = v;
+            if v > pv {
+                p = i;
+                pv = v;
             }
         }
-        if piv == N || !below(1e-14 * amax, pmax) {
+        if !below(tol, pv) {
             return None;
         }
-        done[piv] = true;
-        *ok = piv;
-        let rk = m[piv];
-        let xk = x[piv];
-        let inv = 1.0 / rk[k];
-        for i in 0..N {
-            if !done[i] {
-                let l = m[i][k] * inv;
-                lc[k][i] = l;
-                for (mij, rkj) in m[i].iter_mut().zip(rk.iter()) {
-                    *mij -= l * rkj;
-                }
-                x[i] -= l * xk;
+        if p != k {
+            m.swap(k, p);
+            l.swap(k, p);
+            x.swap(k, p);
+            perm.swap(k, p);
+        }
+        let pk = m[k][k];
+        piv[k] = pk;
+        tol *= pv;
+        let (rk, xk) = (m[k], x[k]);
+        // every update over the whole row (a constant trip count: one
+        // vector operation per row); the entries left of column k are dead
+        for i in k + 1..N {
+            let mik = m[i][k];
+            l[i][k] = mik;
+            for (mij, rkj) in m[i].iter_mut().zip(rk.iter()) {
+                *mij = pk * *mij - mik * rkj;
             }
+            x[i] = pk * x[i] - mik * xk;
         }
     }
-    let out = back_substitute(&m, &order, &x);
+    let mut inv = [0.0f64; N];
+    for (k, (v, row)) in inv.iter_mut().zip(m.iter()).enumerate() {
+        *v = 1.0 / row[k];
+    }
+    let out = back_substitute(&m, &inv, &x);
+    if !all_finite(&out) {
+        return None;
+    }
     keep.m = m;
-    keep.l = lc;
-    keep.order = order;
+    keep.l = l;
+    keep.piv = piv;
+    keep.inv = inv;
+    keep.perm = perm;
     Some(SVector::from_column_slice(&out))
 }
 
