@@ -933,6 +933,20 @@ fn lateral_load<D: Scalar>(x: &StateVector<D>, xd: &StateVector<D>, g: f64, t: &
     (xd[1] + x[5] * x[0] - x[3] * x[2]) * (1.0 / g) - t.ct * t.sf
 }
 
+/// `Y / (m g)` from the scaled residual rows `f` without another
+/// evaluation of the model: the body-y row is `f_y = V' + r U - p W - g
+/// cos(theta) sin(phi) - Y / m`, so `Y / (m g)` is the kinematic lateral
+/// load factor minus `f_y / g` (equal up to rounding).
+fn side_load_from_row(
+    x: &StateVector<f64>,
+    xd: &StateVector<f64>,
+    g: f64,
+    t: &EulerTrig<f64>,
+    f: &StateVector<f64>,
+) -> f64 {
+    lateral_load(x, xd, g, t) - f[row::Y] / g
+}
+
 #[inline(always)]
 fn equations<D: Scalar, A: AeroModel, const N: usize>(
     ac: &RigidAircraft<&A>,
@@ -1119,16 +1133,18 @@ fn solve_keeping<const N: usize>(
     if amax == 0.0 {
         return None;
     }
-    // Gaussian elimination with partial pivoting, without divisions: pivot
-    // `p_k` turns every row below into `p_k row_i - m_ik row_k`, which is
-    // `p_k` times the usual update. All remaining rows carry the same
-    // factor `c_k = p_0 ... p_k`, so the pivot search compares them as
-    // usual and the solution is unchanged (a row's scale does not matter);
-    // the division by the pivot, the longest latency in the chain from one
-    // pivot to the next, is gone. The pivot test is relative, `|p_k| >
-    // 1e-14 max|a_ij| c_(k-1)`, and an overflow or underflow of the factor
-    // (far beyond any trim's Jacobian) is caught by the finite test of the
-    // solution, where the caller falls back to Levenberg-Marquardt.
+    // Gaussian elimination with partial pivoting, without divisions on the
+    // chain from one pivot to the next (a division was its longest
+    // latency). The remaining rows carry a common factor `c` against the
+    // usual Schur complement (1 at first). With `w_k` the power of two
+    // nearest below `1/|c|` (exact to apply, from the exponent bits),
+    // pivot `p_k` turns every row below into `(w_k p_k) row_i - (w_k
+    // m_ik) row_k`, which is `w_k c p_k` times the usual update: the new
+    // factor. It so stays near the product of the true pivots (a partial
+    // determinant), never squares from one pivot to the next, and is the
+    // same for all remaining rows, so the pivot search compares them as
+    // usual and the solution is unchanged (a row's scale does not
+    // matter). The pivot test is relative, `|p_k| > 1e-14 max|a_ij| |c|`.
     let mut x = [0.0f64; N];
     x.copy_from_slice(b.as_slice());
     let mut perm = [0usize; N];
@@ -1137,7 +1153,8 @@ fn solve_keeping<const N: usize>(
     }
     let mut piv = [0.0f64; N];
     let mut l = [[0.0f64; N]; N];
-    let mut tol = 1e-14 * amax;
+    // the factor common to the remaining rows
+    let mut c = 1.0f64;
     for k in 0..N {
         let mut p = k;
         let mut pv = m[k][k].abs();
@@ -1148,7 +1165,7 @@ fn solve_keeping<const N: usize>(
                 pv = v;
             }
         }
-        if !below(tol, pv) {
+        if !below(1e-14 * amax * c.abs(), pv) {
             return None;
         }
         if p != k {
@@ -1157,19 +1174,22 @@ fn solve_keeping<const N: usize>(
             x.swap(k, p);
             perm.swap(k, p);
         }
-        let pk = m[k][k];
-        piv[k] = pk;
-        tol *= pv;
+        // `w_k`, from the factor before this pivot (known early, so off
+        // the chain)
+        let wk = pow2_recip(c);
+        let ak = m[k][k] * wk;
+        piv[k] = ak;
+        c = (wk * c) * m[k][k];
         let (rk, xk) = (m[k], x[k]);
         // every update over the whole row (a constant trip count: one
         // vector operation per row); the entries left of column k are dead
         for i in k + 1..N {
-            let mik = m[i][k];
+            let mik = m[i][k] * wk;
             l[i][k] = mik;
             for (mij, rkj) in m[i].iter_mut().zip(rk.iter()) {
-                *mij = pk * *mij - mik * rkj;
+                *mij = ak * *mij - mik * rkj;
             }
-            x[i] = pk * x[i] - mik * xk;
+            x[i] = ak * x[i] - mik * xk;
         }
     }
     let mut inv = [0.0f64; N];
@@ -1186,6 +1206,15 @@ fn solve_keeping<const N: usize>(
     keep.inv = inv;
     keep.perm = perm;
     Some(SVector::from_column_slice(&out))
+}
+
+/// `2^-e` for `|p| = 1.f 2^e`: the power of two nearest below `1/|p|`,
+/// from the exponent bits (exact, and no division); 0 when `|p| >= 2^1023`
+/// or `p` is not finite (the elimination then finds no pivot).
+#[inline(always)]
+fn pow2_recip(p: f64) -> f64 {
+    let e = (p.to_bits() >> 52) & 0x7ff;
+    f64::from_bits(2046u64.saturating_sub(e) << 52)
 }
 
 /// Solve a 3x3 system in closed form, `x = adj(a) b / det(a)` (the
@@ -1824,11 +1853,10 @@ fn finish<A: AeroModel + ModelChecks, const N: usize>(
         res.push("climb_rate", "m/s", climb);
     }
     if has(Constraint::LateralLoadFactor) {
-        let act = rigid.aero.actions(&air);
         res.push(
             "lateral_load_factor",
             "1",
-            act.force[1] / (ac.mass.m * ac.g),
+            side_load_from_row(&x, &xd, ac.g, &trig, &f),
         );
     }
     let (worst_eq, max_res) = res.max_abs();
@@ -2139,4 +2167,107 @@ pub fn unknowns<const N: usize>(
         });
     }
     Ok(SVector::from_fn(|i, _| result.point.get(free[i])))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The report's `Y / (m g)` comes from the body-y residual row
+    /// ([`side_load_from_row`]); check that identity against the model's side force at
+    /// states that are not trimmed, where both sides are far from zero.
+    #[test]
+    fn side_force_from_the_y_row_matches_the_model() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/aircraft/trainer.toml");
+        let ac = crate::buildup::load(path).unwrap();
+        let rigid = ac.at_density(1.1);
+        let sc = RowScale::of(&ac.mass).unwrap();
+        let states = [
+            [55.0, 4.0, 3.0, 0.2, -0.1, 0.3, 0.4, 0.05, 0.0],
+            [70.0, -6.0, 1.0, -0.3, 0.2, 0.1, -0.7, -0.2, 1.0],
+        ];
+        for (n, xs) in states.iter().enumerate() {
+            let x = StateVector::from_column_slice(xs);
+            let xd = StateVector::from_fn(|i, _| 0.1 * (i as f64 + 1.0) - 0.4);
+            let u = InputVector::from_column_slice(&[0.6, 0.02, -0.03, 0.04]);
+            let trig = EulerTrig::of(&Vector3::new(x[6], x[7], x[8]));
+            let f = sc.apply(&residual(&rigid, &xd, &x, &u));
+            let air = AirData {
+                v: Vector3::new(x[0], x[1], x[2]),
+                omega: Vector3::new(x[3], x[4], x[5]),
+                v_dot: Vector3::new(xd[0], xd[1], xd[2]),
+                controls: u,
+                rho: 1.1,
+            };
+            let y = rigid.aero.actions(&air).force[1] / (ac.mass.m * ac.g);
+            let from_row = side_load_from_row(&x, &xd, ac.g, &trig, &f);
+            assert!(y.abs() > 1e-3, "state {n}: side force too small to test");
+            assert!(
+                (from_row - y).abs() <= 1e-12 * y.abs().max(1.0),
+                "state {n}: {from_row} against {y}"
+            );
+        }
+    }
+
+    /// The division-free elimination and its kept factors against
+    /// nalgebra's LU, on matrices that need row exchanges (a zero or tiny
+    /// leading diagonal), badly scaled rows, and a singular one.
+    #[test]
+    fn elimination_matches_nalgebra_lu() {
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut rnd = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for case in 0..200 {
+            let mut a = SMatrix::<f64, 8, 8>::from_fn(|_, _| rnd());
+            if case % 3 == 0 {
+                a[(0, 0)] = 0.0;
+                a[(1, 1)] = 1e-17;
+            }
+            if case % 5 == 0 {
+                // rows of very different scale (a moment row against an
+                // angle row)
+                for j in 0..8 {
+                    a[(2, j)] *= 1e6;
+                    a[(5, j)] *= 1e-5;
+                }
+            }
+            let b = SVector::<f64, 8>::from_fn(|_, _| rnd());
+            let b2 = SVector::<f64, 8>::from_fn(|_, _| rnd());
+            let reference = a.lu();
+            let (x_ref, x2_ref) = (reference.solve(&b).unwrap(), reference.solve(&b2).unwrap());
+            let mut keep = Factors::new();
+            let x = solve_keeping(&a, &b, &mut keep)
+                .unwrap_or_else(|| panic!("case {case}: refused {a}"));
+            let x2 = keep.solve(&b2).unwrap();
+            let scale = x_ref.amax().max(x2_ref.amax()).max(1.0);
+            assert!(
+                (x - x_ref).amax() < 1e-9 * scale,
+                "case {case}: {x} against {x_ref}"
+            );
+            assert!(
+                (x2 - x2_ref).amax() < 1e-9 * scale,
+                "case {case}, second rhs"
+            );
+            // and the residual of the system itself
+            assert!(
+                (a * x - b).amax() < 1e-10 * a.amax() * scale,
+                "case {case}: residual"
+            );
+        }
+        // rank 7: row 7 is the sum of rows 0 and 1
+        let mut a = SMatrix::<f64, 8, 8>::from_fn(|_, _| rnd());
+        for j in 0..8 {
+            a[(7, j)] = a[(0, j)] + a[(1, j)];
+        }
+        let b = SVector::<f64, 8>::from_fn(|_, _| rnd());
+        assert!(solve_keeping(&a, &b, &mut Factors::new()).is_none());
+        assert!(solve_keeping(&SMatrix::<f64, 8, 8>::zeros(), &b, &mut Factors::new()).is_none());
+        let mut nan = SMatrix::<f64, 8, 8>::identity();
+        nan[(3, 4)] = f64::NAN;
+        assert!(solve_keeping(&nan, &b, &mut Factors::new()).is_none());
+    }
 }
