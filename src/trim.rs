@@ -1067,8 +1067,8 @@ impl<const N: usize> Factors<N> {
         }
         for k in 0..N {
             let (yk, p) = (y[k], self.piv[k]);
-            for i in k + 1..N {
-                y[i] = p * y[i] - self.l[i][k] * yk;
+            for (yi, li) in y.iter_mut().zip(self.l.iter()).skip(k + 1) {
+                *yi = p * *yi - li[k] * yk;
             }
         }
         Some(SVector::from_column_slice(&back_substitute(
