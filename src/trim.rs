@@ -1067,7 +1067,7 @@ impl<const N: usize> Factors<N> {
         }
         for k in 0..N {
             let (yk, p) = (y[k], self.piv[k]);
-            for (yi, li) in y.iter_mut().zip(self.l.iter()).skip(k + 1) {
+            for (yi, li) in y[k + 1..].iter_mut().zip(self.l[k + 1..].iter()) {
                 *yi = p * *yi - li[k] * yk;
             }
         }
