@@ -958,8 +958,21 @@ fn equations<D: Scalar, A: AeroModel, const N: usize>(
     equations_and_rows(ac, sc, setup, par, z).0
 }
 
-/// The trim equations at `z` and the nine scaled rows of the residual they
-/// were selected from (reused for the report of a converged trim).
+/// One evaluation of the trim equations, kept for the report of a
+/// converged trim: the state, its derivative and the controls it was built
+/// from, the sines and cosines of its attitude, and the nine scaled rows
+/// of the residual.
+#[derive(Clone, Copy)]
+struct Evaluated<D> {
+    x: StateVector<D>,
+    xd: StateVector<D>,
+    u: InputVector<D>,
+    trig: EulerTrig<D>,
+    rows: StateVector<D>,
+}
+
+/// The trim equations at `z` and what they were computed from (reused for
+/// the report of a converged trim).
 #[inline(always)]
 fn equations_and_rows<D: Scalar, A: AeroModel, const N: usize>(
     ac: &RigidAircraft<&A>,
@@ -967,7 +980,7 @@ fn equations_and_rows<D: Scalar, A: AeroModel, const N: usize>(
     setup: &Setup<N>,
     par: &Params<D>,
     z: &SVector<D, N>,
-) -> (SVector<D, N>, StateVector<D>) {
+) -> (SVector<D, N>, Evaluated<D>) {
     let p = point_of(setup, par, ac.g, z);
     // sines and cosines of phi and theta once, for the state, the residual
     // and the climb and lateral-load constraints
@@ -995,7 +1008,16 @@ fn equations_and_rows<D: Scalar, A: AeroModel, const N: usize>(
             Constraint::LateralLoadFactor => lateral_load(&x, &xd, ac.g, &trig),
         };
     }
-    (out, f)
+    (
+        out,
+        Evaluated {
+            x,
+            xd,
+            u,
+            trig,
+            rows: f,
+        },
+    )
 }
 
 /// `a < b`, false when either is NaN.
@@ -1277,9 +1299,9 @@ struct Solved<const N: usize> {
     z: SVector<f64, N>,
     iterations: usize,
     by: Convergence,
-    /// The nine scaled residual rows at `z` when the last evaluation was
-    /// the real one there (so the report need not evaluate them again).
-    rows: Option<StateVector<f64>>,
+    /// The last evaluation when it was the real one at `z` (so the report
+    /// need not build the state and evaluate the residual again).
+    last: Option<Evaluated<f64>>,
 }
 
 /// The largest number of unknowns for which the Newton iteration uses
@@ -1357,7 +1379,7 @@ fn newton_with<A: AeroModel, J: ForwardDual<N>, const N: usize>(
                 z,
                 iterations: it,
                 by: Convergence::Residual,
-                rows: None,
+                last: None,
             });
         }
         if it >= opts.max_iterations {
@@ -1377,7 +1399,7 @@ fn newton_with<A: AeroModel, J: ForwardDual<N>, const N: usize>(
                             z,
                             iterations: it,
                             by: Convergence::Step,
-                            rows: None,
+                            last: None,
                         });
                     }
                     return Err(fail(
@@ -1401,7 +1423,7 @@ fn newton_with<A: AeroModel, J: ForwardDual<N>, const N: usize>(
                             z: zn,
                             iterations: it + 1,
                             by: Convergence::Residual,
-                            rows: Some(rows),
+                            last: Some(rows),
                         });
                     }
                     // Chord steps: when the full step contracted the
@@ -1433,7 +1455,7 @@ fn newton_with<A: AeroModel, J: ForwardDual<N>, const N: usize>(
                                     z: zt,
                                     iterations: it + 1 + chords,
                                     by: Convergence::Residual,
-                                    rows: Some(rows),
+                                    last: Some(rows),
                                 });
                             }
                             if !at_most(ftmax, 0.1 * fcmax) {
@@ -1519,7 +1541,7 @@ fn newton_with<A: AeroModel, J: ForwardDual<N>, const N: usize>(
                     z,
                     iterations: it,
                     by: Convergence::Step,
-                    rows: None,
+                    last: None,
                 });
             }
             return Err(fail(
@@ -1823,13 +1845,29 @@ fn finish<A: AeroModel + ModelChecks, const N: usize>(
     opts: &TrimOptions,
     condition: Option<FlightCondition>,
 ) -> Result<TrimResult> {
-    // sines and cosines of the attitude once, for the state and the climb
-    // rate
-    let trig = EulerTrig::of(&p.euler());
-    let (x, xd, u) = p.state_with(&trig);
-    let f = match solved.rows {
-        Some(rows) => rows,
-        None => sc.apply(&residual(rigid, &xd, &x, &u)),
+    // the state and the residual rows of the last evaluation when it was
+    // the real one at the solution, else built here (with the sines and
+    // cosines of the attitude once, for the state and the climb rate)
+    let Evaluated {
+        x,
+        xd,
+        u,
+        trig,
+        rows: f,
+    } = match solved.last {
+        Some(e) => e,
+        None => {
+            let trig = EulerTrig::of(&p.euler());
+            let (x, xd, u) = p.state_with(&trig);
+            let rows = sc.apply(&residual(rigid, &xd, &x, &u));
+            Evaluated {
+                x,
+                xd,
+                u,
+                trig,
+                rows,
+            }
+        }
     };
     let mut res = Residuals::new();
     for i in 0..N_STATES {
