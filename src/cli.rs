@@ -514,6 +514,21 @@ where
         }
     };
     let result = match &cli.command {
+        // a sweep to standard output streams its rows (its memory does not
+        // grow with the number of points)
+        Some(Command::Sweep(a)) if a.out.is_none() => {
+            return match flight::sweep_to_stdout(a, out) {
+                Ok(_) => EXIT_OK,
+                Err(flight::SweepStreamError::Write(e)) => {
+                    let _ = writeln!(err, "flightlin: error: cannot write the output: {e}");
+                    EXIT_FAILURE
+                }
+                Err(flight::SweepStreamError::Sweep(e)) => {
+                    let _ = writeln!(err, "flightlin: error: {e}");
+                    exit_status(&e)
+                }
+            };
+        }
         Some(c) => c.run_with_status(),
         None => default_run().map_err(|e| {
             let s = exit_status(&e);

@@ -355,3 +355,96 @@ fn modes_of_the_trainer_at_w2() {
     assert_eq!(code, 2);
     assert!(err.contains("--speed"), "{err}");
 }
+
+#[test]
+fn sweep_to_stdout_streams_the_rows_of_the_file() {
+    let d = tmpdir("sweep-stdout");
+    let file = d.join("s.csv");
+    let base = [
+        "sweep",
+        "aircraft/trainer.toml",
+        "--speed",
+        "15:90:4",
+        "--altitude",
+        "0:4000:3",
+    ];
+    let mut with_out: Vec<String> = base.iter().map(|s| s.to_string()).collect();
+    with_out.extend(["--out".to_string(), file.display().to_string()]);
+    let (c1, _, e1) = run(&with_out.iter().map(|s| s.as_str()).collect::<Vec<_>>());
+    let (c2, out, e2) = run(&base);
+    assert_eq!((c1, c2), (0, 0), "{e1}{e2}");
+    assert_eq!(
+        out.as_bytes(),
+        std::fs::read(&file).unwrap(),
+        "stdout and file differ"
+    );
+    assert_eq!(out.lines().count(), 1 + 12);
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+/// A standard output that takes `room` bytes and then fails with `kind`.
+struct Failing {
+    room: usize,
+    kind: std::io::ErrorKind,
+    got: Vec<u8>,
+}
+
+impl std::io::Write for Failing {
+    fn write(&mut self, b: &[u8]) -> std::io::Result<usize> {
+        if self.room == 0 {
+            return Err(std::io::Error::new(self.kind, "test writer full"));
+        }
+        let n = b.len().min(self.room);
+        self.room -= n;
+        self.got.extend_from_slice(&b[..n]);
+        Ok(n)
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        Ok(())
+    }
+}
+
+#[test]
+fn sweep_to_stdout_stops_on_a_write_error_and_not_on_a_closed_pipe() {
+    let args = [
+        "flightlin",
+        "sweep",
+        "aircraft/trainer.toml",
+        "--speed",
+        "35:90:40",
+        "--altitude",
+        "0:4000:40",
+    ];
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/aircraft/trainer.toml");
+    let args: Vec<&str> = args
+        .iter()
+        .map(|a| {
+            if *a == "aircraft/trainer.toml" {
+                path
+            } else {
+                a
+            }
+        })
+        .collect();
+    for (kind, status) in [
+        (std::io::ErrorKind::Other, 1u8),
+        (std::io::ErrorKind::BrokenPipe, 0u8),
+    ] {
+        let mut out = Failing {
+            room: 5000,
+            kind,
+            got: Vec::new(),
+        };
+        let mut err = Vec::new();
+        let code = flightlin::cli::run(args.iter(), &mut out, &mut err);
+        let err = String::from_utf8_lossy(&err);
+        assert_eq!(code, status, "{kind:?}: {err}");
+        // the rows stop where the output failed (1600 rows are ~1 MB)
+        assert_eq!(out.got.len(), 5000, "{kind:?}");
+        if status == 1 {
+            assert!(err.contains("cannot write the output"), "{err}");
+        } else {
+            assert!(err.is_empty(), "{err}");
+        }
+    }
+}

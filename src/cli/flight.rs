@@ -540,14 +540,33 @@ mod interrupt {
     }
 }
 
-/// Run a sweep, streaming rows to the output. Returns the text for stdout
-/// (the data when no `--out`, else a summary line).
-///
-/// With `--out`, the rows go to a temporary file beside the output
-/// (`.NAME.tmp-PID`), renamed to the output at the end; on any error, and
-/// on SIGINT (Ctrl-C), the temporary file is removed and the output is not
-/// written ([`Error::Interrupted`] for an interrupt).
-pub fn sweep_cmd(a: &SweepArgs) -> Result<String> {
+/// A sweep's validated input: the aircraft, the two ranges, the point
+/// count, the row format and the progress bar (on a terminal only).
+struct SweepJob {
+    ac: NonlinearAircraft<BuildUp>,
+    speeds: Range,
+    alts: Range,
+    total: u64,
+    json: bool,
+    bar: Option<indicatif::ProgressBar>,
+    threads: usize,
+    cold: bool,
+}
+
+impl SweepJob {
+    /// One output row (CSV or a JSON line), with its newline.
+    fn line(&self, p: &crate::sweep::SweepPoint) -> String {
+        if self.json {
+            format!("{}\n", json_row(p))
+        } else {
+            format!("{}\n", csv_row(p))
+        }
+    }
+}
+
+/// Check the arguments of a sweep (format, file, ranges, size) before any
+/// row is computed or written.
+fn sweep_job(a: &SweepArgs) -> Result<SweepJob> {
     let json = match &a.out {
         None => false,
         Some(p) => match p
@@ -629,107 +648,204 @@ pub fn sweep_cmd(a: &SweepArgs) -> Result<String> {
         None
     };
     let threads = rayon::current_num_threads();
-    let line = |p: &crate::sweep::SweepPoint| {
-        if json {
-            format!("{}\n", json_row(p))
-        } else {
-            format!("{}\n", csv_row(p))
-        }
-    };
+    Ok(SweepJob {
+        ac,
+        speeds,
+        alts,
+        total,
+        json,
+        bar,
+        threads,
+        cold: a.cold,
+    })
+}
+
+/// Run a sweep and return its text (the data when no `--out`, else a
+/// summary line); for standard output the binary streams the rows instead
+/// ([`sweep_to_stdout`]), so that a large sweep is not held in memory.
+///
+/// With `--out`, the rows go to a temporary file beside the output
+/// (`.NAME.tmp-PID`), renamed to the output at the end; on any error, and
+/// on SIGINT (Ctrl-C), the temporary file is removed and the output is not
+/// written ([`Error::Interrupted`] for an interrupt).
+pub fn sweep_cmd(a: &SweepArgs) -> Result<String> {
+    let job = sweep_job(a)?;
     match &a.out {
         None => {
-            let mut s = String::new();
-            if !json {
-                s.push_str(&csv_header());
-                s.push('\n');
-            }
-            let trimmed = sweep(&ac, &speeds, &alts, !a.cold, 4 * threads, |rows| {
-                for p in rows {
-                    s.push_str(&line(p));
-                }
-                if let Some(b) = &bar {
-                    b.inc(rows.len() as u64);
-                }
-                Ok(())
-            })?;
-            let _ = trimmed;
-            if let Some(b) = bar {
-                b.finish_and_clear();
-            }
-            Ok(s)
+            let mut buf = Vec::new();
+            let mut io = None;
+            stream_rows(job, &mut buf, &mut io)?;
+            Ok(String::from_utf8_lossy(&buf).into_owned())
         }
-        Some(path) => {
-            let dir = path
-                .parent()
-                .filter(|p| !p.as_os_str().is_empty())
-                .unwrap_or(Path::new("."));
-            let name = path
-                .file_name()
-                .map(|n| n.to_string_lossy().into_owned())
-                .unwrap_or_default();
-            let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
-            let io_err = |e: std::io::Error, p: &Path| Error::File {
-                path: p.display().to_string(),
-                reason: format!("cannot write: {e}"),
-            };
-            let file = std::fs::File::create(&tmp).map_err(|e| io_err(e, &tmp))?;
-            interrupt::begin(tmp.clone());
-            let mut w = std::io::BufWriter::new(file);
-            let mut done: u64 = 0;
-            let stopped = |done: u64| {
-                Error::Interrupted {
+        Some(path) => sweep_to_file(job, path),
+    }
+}
+
+/// How a sweep streamed to standard output ended.
+#[derive(Debug)]
+pub enum StreamEnd {
+    /// Every row was written.
+    Done,
+    /// The reader went away (a broken pipe, as from `| head`): the sweep
+    /// stopped there, which is not an error.
+    Closed,
+}
+
+/// `flightlin sweep` without `--out`: check the arguments, then write the
+/// header and every row to `out` as the chunks of the sweep finish, so the
+/// memory in use does not grow with the number of points. An error in the
+/// arguments is returned before anything is written; an error writing
+/// `out` (other than a broken pipe, [`StreamEnd::Closed`]) stops the sweep
+/// and is returned as the `std::io::Error`.
+pub fn sweep_to_stdout(
+    a: &SweepArgs,
+    out: &mut dyn std::io::Write,
+) -> std::result::Result<StreamEnd, SweepStreamError> {
+    let job = sweep_job(a).map_err(SweepStreamError::Sweep)?;
+    let mut io = None;
+    let r = stream_rows(job, out, &mut io);
+    match io {
+        Some(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(StreamEnd::Closed),
+        Some(e) => Err(SweepStreamError::Write(e)),
+        None => r.map(|_| StreamEnd::Done).map_err(SweepStreamError::Sweep),
+    }
+}
+
+/// Why a sweep streamed to standard output failed.
+#[derive(Debug)]
+pub enum SweepStreamError {
+    /// Bad arguments or a failure of the sweep itself.
+    Sweep(Error),
+    /// Standard output could not be written.
+    Write(std::io::Error),
+}
+
+/// Write the header and the rows of `job` to `out` through a buffer;
+/// a failed write stops the sweep and is left in `io`.
+fn stream_rows(
+    job: SweepJob,
+    out: &mut dyn std::io::Write,
+    io: &mut Option<std::io::Error>,
+) -> Result<usize> {
+    let mut w = std::io::BufWriter::with_capacity(1 << 16, out);
+    let stop = || Error::Interrupted {
+        what: "the sweep stopped: standard output could not be written".into(),
+    };
+    if !job.json {
+        if let Err(e) = writeln!(w, "{}", csv_header()) {
+            *io = Some(e);
+            return Err(stop());
+        }
+    }
+    let trimmed = sweep(
+        &job.ac,
+        &job.speeds,
+        &job.alts,
+        !job.cold,
+        4 * job.threads,
+        |rows| {
+            for p in rows {
+                if let Err(e) = w.write_all(job.line(p).as_bytes()) {
+                    *io = Some(e);
+                    return Err(stop());
+                }
+            }
+            if let Some(b) = &job.bar {
+                b.inc(rows.len() as u64);
+            }
+            Ok(())
+        },
+    )?;
+    if let Err(e) = w.flush() {
+        *io = Some(e);
+        return Err(stop());
+    }
+    if let Some(b) = &job.bar {
+        b.finish_and_clear();
+    }
+    Ok(trimmed)
+}
+
+/// The rows of `job` to `path` through a temporary file and a rename (see
+/// [`sweep_cmd`]).
+fn sweep_to_file(job: SweepJob, path: &Path) -> Result<String> {
+    let total = job.total;
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
+    let io_err = |e: std::io::Error, p: &Path| Error::File {
+        path: p.display().to_string(),
+        reason: format!("cannot write: {e}"),
+    };
+    let file = std::fs::File::create(&tmp).map_err(|e| io_err(e, &tmp))?;
+    interrupt::begin(tmp.clone());
+    let mut w = std::io::BufWriter::new(file);
+    let mut done: u64 = 0;
+    let stopped = |done: u64| {
+        Error::Interrupted {
                 what: format!(
                     "the sweep stopped after {done} of {total} points; {} was not written (temporary file removed)",
                     path.display()
                 ),
             }
-            };
-            let result = (|| -> Result<usize> {
-                if !json {
-                    writeln!(w, "{}", csv_header()).map_err(|e| io_err(e, &tmp))?;
-                }
-                let trimmed = sweep(&ac, &speeds, &alts, !a.cold, 4 * threads, |rows| {
-                    if interrupt::requested() {
-                        return Err(stopped(done));
-                    }
-                    done += rows.len() as u64;
-                    for p in rows {
-                        w.write_all(line(p).as_bytes())
-                            .map_err(|e| io_err(e, &tmp))?;
-                    }
-                    if let Some(b) = &bar {
-                        b.inc(rows.len() as u64);
-                    }
-                    Ok(())
-                })?;
-                w.flush().map_err(|e| io_err(e, &tmp))?;
+    };
+    let result = (|| -> Result<usize> {
+        if !job.json {
+            writeln!(w, "{}", csv_header()).map_err(|e| io_err(e, &tmp))?;
+        }
+        let trimmed = sweep(
+            &job.ac,
+            &job.speeds,
+            &job.alts,
+            !job.cold,
+            4 * job.threads,
+            |rows| {
                 if interrupt::requested() {
                     return Err(stopped(done));
                 }
-                Ok(trimmed)
-            })();
-            drop(w);
-            let result = result.and_then(|trimmed| {
-                std::fs::rename(&tmp, path).map_err(|e| io_err(e, path))?;
-                Ok(trimmed)
-            });
-            interrupt::end();
-            match result {
-                Ok(trimmed) => {
-                    if let Some(b) = bar {
-                        b.finish_and_clear();
-                    }
-                    Ok(format!(
-                        "{}: {trimmed} of {total} points trimmed, {} failed (reasons in the file)\n",
-                        path.display(),
-                        total as usize - trimmed
-                    ))
+                done += rows.len() as u64;
+                for p in rows {
+                    w.write_all(job.line(p).as_bytes())
+                        .map_err(|e| io_err(e, &tmp))?;
                 }
-                Err(e) => {
-                    let _ = std::fs::remove_file(&tmp);
-                    Err(e)
+                if let Some(b) = &job.bar {
+                    b.inc(rows.len() as u64);
                 }
+                Ok(())
+            },
+        )?;
+        w.flush().map_err(|e| io_err(e, &tmp))?;
+        if interrupt::requested() {
+            return Err(stopped(done));
+        }
+        Ok(trimmed)
+    })();
+    drop(w);
+    let result = result.and_then(|trimmed| {
+        std::fs::rename(&tmp, path).map_err(|e| io_err(e, path))?;
+        Ok(trimmed)
+    });
+    interrupt::end();
+    match result {
+        Ok(trimmed) => {
+            if let Some(b) = &job.bar {
+                b.finish_and_clear();
             }
+            Ok(format!(
+                "{}: {trimmed} of {total} points trimmed, {} failed (reasons in the file)\n",
+                path.display(),
+                total as usize - trimmed
+            ))
+        }
+        Err(e) => {
+            let _ = std::fs::remove_file(&tmp);
+            Err(e)
         }
     }
 }
