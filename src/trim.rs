@@ -2247,20 +2247,22 @@ mod tests {
         }
     }
 
-    /// The division-free elimination and its kept factors against
-    /// nalgebra's LU, on matrices that need row exchanges (a zero or tiny
-    /// leading diagonal), badly scaled rows, and a singular one.
-    #[test]
-    fn elimination_matches_nalgebra_lu() {
+    /// A fixed xorshift sequence in [-0.5, 0.5).
+    fn random() -> impl FnMut() -> f64 {
         let mut seed = 0x2545_f491_4f6c_dd1du64;
-        let mut rnd = move || {
+        move || {
             seed ^= seed << 13;
             seed ^= seed >> 7;
             seed ^= seed << 17;
             (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        }
+    }
+
+    /// [`elimination_matches_nalgebra_lu`] for one size.
+    fn check_elimination<const N: usize>() {
+        let mut rnd = random();
         for case in 0..200 {
-            let mut a = SMatrix::<f64, 8, 8>::from_fn(|_, _| rnd());
+            let mut a = SMatrix::<f64, N, N>::from_fn(|_, _| rnd());
             if case % 3 == 0 {
                 a[(0, 0)] = 0.0;
                 a[(1, 1)] = 1e-17;
@@ -2268,15 +2270,23 @@ mod tests {
             if case % 5 == 0 {
                 // rows of very different scale (a moment row against an
                 // angle row)
-                for j in 0..8 {
+                for j in 0..N {
                     a[(2, j)] *= 1e6;
-                    a[(5, j)] *= 1e-5;
+                    a[(N - 1, j)] *= 1e-5;
                 }
             }
-            let b = SVector::<f64, 8>::from_fn(|_, _| rnd());
-            let b2 = SVector::<f64, 8>::from_fn(|_, _| rnd());
-            let reference = a.lu();
-            let (x_ref, x2_ref) = (reference.solve(&b).unwrap(), reference.solve(&b2).unwrap());
+            let b = SVector::<f64, N>::from_fn(|_, _| rnd());
+            let b2 = SVector::<f64, N>::from_fn(|_, _| rnd());
+            // (nalgebra's LU over a dynamic copy: its static form needs
+            // typenum sizes)
+            let reference = nalgebra::DMatrix::from_column_slice(N, N, a.as_slice()).lu();
+            let solve_ref = |b: &SVector<f64, N>| {
+                let x = reference
+                    .solve(&nalgebra::DVector::from_column_slice(b.as_slice()))
+                    .unwrap();
+                SVector::<f64, N>::from_column_slice(x.as_slice())
+            };
+            let (x_ref, x2_ref) = (solve_ref(&b), solve_ref(&b2));
             let mut keep = Factors::new();
             let x = solve_keeping(&a, &b, &mut keep)
                 .unwrap_or_else(|| panic!("case {case}: refused {a}"));
@@ -2296,6 +2306,19 @@ mod tests {
                 "case {case}: residual"
             );
         }
+    }
+
+    /// The division-free elimination and its kept factors against
+    /// nalgebra's LU, on matrices that need row exchanges (a zero or tiny
+    /// leading diagonal), badly scaled rows, and a singular one.
+    /// Sizes 4, 5, 7 and 8 (the general trims and the turns).
+    #[test]
+    fn elimination_matches_nalgebra_lu() {
+        check_elimination::<4>();
+        check_elimination::<5>();
+        check_elimination::<7>();
+        check_elimination::<8>();
+        let mut rnd = random();
         // rank 7: row 7 is the sum of rows 0 and 1
         let mut a = SMatrix::<f64, 8, 8>::from_fn(|_, _| rnd());
         for j in 0..8 {
