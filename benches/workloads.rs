@@ -36,13 +36,13 @@ fn workloads(c: &mut Criterion) {
     });
     c.bench_function("W2 level trim", |b| {
         b.iter(|| {
-            let r = trim(&ac, black_box(&w2), &opts);
+            let r = trim(black_box(&ac), black_box(&w2), black_box(&opts));
             black_box(&r);
         })
     });
     c.bench_function("W3 turn trim", |b| {
         b.iter(|| {
-            let r = trim(&ac, black_box(&w3), &opts);
+            let r = trim(black_box(&ac), black_box(&w3), black_box(&opts));
             black_box(&r);
         })
     });
