@@ -153,9 +153,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         batches,
     );
     // every input of a timed trim goes through `black_box`: the options
-    // are built from constants here, and a build that folded them into
-    // the solver timed W3 about 20 % faster than a caller with options
-    // from elsewhere would see (2.33 against 2.8 us in the fourth session)
+    // are built from constants here, and with them visible to the
+    // optimizer the W3 figure moved by 20 % with the shape of the timing
+    // closure alone (2.33 against 2.8 us, the same library code, fourth
+    // session); opaque, it is what a caller with options from elsewhere
+    // sees
     let w2_ns = median_ns(
         || {
             let r = trim(black_box(&ac), black_box(&w2c), black_box(&opts));
