@@ -1052,10 +1052,12 @@ struct Factors<const N: usize> {
     /// The eliminated rows in pivot order: row `k` holds the (scaled) upper
     /// factor from column `k` on; the entries left of it are dead.
     m: [[f64; N]; N],
-    /// `l[i][k]`: the entry of row `i` (pivot order) in column `k` when
-    /// pivot `k` eliminated it; swapped with its row.
+    /// `l[i][k]`: the multiplier of row `k` that pivot `k` subtracted from
+    /// row `i` (pivot order; `w_k m_ik`, see [`eliminate`]); swapped with
+    /// its row.
     l: [[f64; N]; N],
-    /// The pivots as they were used, `p_k`.
+    /// The factor each row below pivot `k` was multiplied by (`w_k p_k`,
+    /// or 1 in the dividing form).
     piv: [f64; N],
     /// `1 / m[k][k]`.
     inv: [f64; N],
@@ -1155,18 +1157,74 @@ fn solve_keeping<const N: usize>(
     if amax == 0.0 {
         return None;
     }
-    // Gaussian elimination with partial pivoting, without divisions on the
-    // chain from one pivot to the next (a division was its longest
-    // latency). The remaining rows carry a common factor `c` against the
-    // usual Schur complement (1 at first). With `w_k` the power of two
-    // nearest below `1/|c|` (exact to apply, from the exponent bits),
-    // pivot `p_k` turns every row below into `(w_k p_k) row_i - (w_k
-    // m_ik) row_k`, which is `w_k c p_k` times the usual update: the new
-    // factor. It so stays near the product of the true pivots (a partial
-    // determinant), never squares from one pivot to the next, and is the
-    // same for all remaining rows, so the pivot search compares them as
-    // usual and the solution is unchanged (a row's scale does not
-    // matter). The pivot test is relative, `|p_k| > 1e-14 max|a_ij| |c|`.
+    // the fast form first; the dividing one when the common factor of the
+    // rows leaves the normal range (matrices with entries or pivot
+    // products beyond about 1e+-300: never a trim's Jacobian)
+    match eliminate::<N, false>(m, b, amax, keep) {
+        Eliminated::Solved(x) => Some(x),
+        Eliminated::Singular => None,
+        Eliminated::OutOfRange => eliminate_dividing(m, b, amax, keep),
+    }
+}
+
+/// [`eliminate`] in the dividing form, out of line (it is the rare path).
+#[cold]
+#[inline(never)]
+fn eliminate_dividing<const N: usize>(
+    m: [[f64; N]; N],
+    b: &SVector<f64, N>,
+    amax: f64,
+    keep: &mut Factors<N>,
+) -> Option<SVector<f64, N>> {
+    match eliminate::<N, true>(m, b, amax, keep) {
+        Eliminated::Solved(x) => Some(x),
+        _ => None,
+    }
+}
+
+/// The outcome of [`eliminate`].
+enum Eliminated<const N: usize> {
+    Solved(SVector<f64, N>),
+    /// A pivot at or below `1e-14` of the largest entry (relative), or not
+    /// finite in the dividing form.
+    Singular,
+    /// The scaled form's common factor, a pivot or the solution left the
+    /// range of normal, finite numbers (the dividing form is then used).
+    OutOfRange,
+}
+
+/// Gaussian elimination with partial pivoting of the row-major `m` (`amax`
+/// its largest `|m_ij|`), with `b` as it goes, then back substitution; the
+/// factors go to `keep` on success. Rows are swapped in place and every
+/// update runs over whole rows (a constant trip count: one vector
+/// operation per row); the entries left of the pivot column are dead.
+///
+/// `DIVIDE = false`, the fast form, has no division on the chain from one
+/// pivot to the next (a division was its longest latency). The remaining
+/// rows carry a common factor `c` against the usual Schur complement (1 at
+/// first). With `w_k` the power of two with `w_k |c|` in `[1, 2)` (exact to
+/// apply, from the exponent bits, and known before the pivot is), pivot
+/// `p_k` turns every row below into `(w_k p_k) row_i - (w_k m_ik) row_k`,
+/// which is `w_k c p_k` times the usual update: the new factor, which so
+/// grows like the product of the true pivots (a partial determinant) and
+/// never squares from one pivot to the next. Being common to all remaining
+/// rows, it changes neither the pivot choice nor the solution (a row's
+/// scale does not matter), as long as it stays a normal number: otherwise
+/// [`Eliminated::OutOfRange`]. `DIVIDE = true` is the usual form (`p_k`
+/// divides, `c = 1`), scale-invariant. The pivot test is relative in both,
+/// `|p_k| > 1e-14 max|a_ij| |c|`.
+#[inline]
+fn eliminate<const N: usize, const DIVIDE: bool>(
+    mut m: [[f64; N]; N],
+    b: &SVector<f64, N>,
+    amax: f64,
+    keep: &mut Factors<N>,
+) -> Eliminated<N> {
+    let range = if DIVIDE {
+        Eliminated::Singular
+    } else {
+        Eliminated::OutOfRange
+    };
     let mut x = [0.0f64; N];
     x.copy_from_slice(b.as_slice());
     let mut perm = [0usize; N];
@@ -1177,6 +1235,9 @@ fn solve_keeping<const N: usize>(
     let mut l = [[0.0f64; N]; N];
     // the factor common to the remaining rows
     let mut c = 1.0f64;
+    // the pivot tests, gathered without branching and read at the end (a
+    // singular or out-of-range system runs on to the end, harmlessly)
+    let (mut singular, mut in_range) = (false, true);
     for k in 0..N {
         let mut p = k;
         let mut pv = m[k][k].abs();
@@ -1187,24 +1248,27 @@ fn solve_keeping<const N: usize>(
                 pv = v;
             }
         }
-        if !below(1e-14 * amax * c.abs(), pv) {
-            return None;
-        }
+        in_range &= pv.is_finite();
+        singular |= !below(1e-14 * amax * c.abs(), pv);
         if p != k {
             m.swap(k, p);
             l.swap(k, p);
             x.swap(k, p);
             perm.swap(k, p);
         }
-        // `w_k`, from the factor before this pivot (known early, so off
-        // the chain)
-        let wk = pow2_recip(c);
-        let ak = m[k][k] * wk;
+        let (ak, wk) = if DIVIDE {
+            (1.0, 1.0 / m[k][k])
+        } else {
+            // `w_k`, from the factor before this pivot (known early, so
+            // off the chain)
+            let wk = pow2_recip(c);
+            let ak = m[k][k] * wk;
+            c = (wk * c) * m[k][k];
+            in_range &= c.is_normal();
+            (ak, wk)
+        };
         piv[k] = ak;
-        c = (wk * c) * m[k][k];
         let (rk, xk) = (m[k], x[k]);
-        // every update over the whole row (a constant trip count: one
-        // vector operation per row); the entries left of column k are dead
         for i in k + 1..N {
             let mik = m[i][k] * wk;
             l[i][k] = mik;
@@ -1214,25 +1278,32 @@ fn solve_keeping<const N: usize>(
             x[i] = ak * x[i] - mik * xk;
         }
     }
+    if !in_range {
+        return range;
+    }
+    if singular {
+        return Eliminated::Singular;
+    }
     let mut inv = [0.0f64; N];
     for (k, (v, row)) in inv.iter_mut().zip(m.iter()).enumerate() {
         *v = 1.0 / row[k];
     }
     let out = back_substitute(&m, &inv, &x);
-    if !all_finite(&out) {
-        return None;
+    if !all_finite(&out) || !all_finite(&inv) {
+        return range;
     }
     keep.m = m;
     keep.l = l;
     keep.piv = piv;
     keep.inv = inv;
     keep.perm = perm;
-    Some(SVector::from_column_slice(&out))
+    Eliminated::Solved(SVector::from_column_slice(&out))
 }
 
-/// `2^-e` for `|p| = 1.f 2^e`: the power of two nearest below `1/|p|`,
-/// from the exponent bits (exact, and no division); 0 when `|p| >= 2^1023`
-/// or `p` is not finite (the elimination then finds no pivot).
+/// `2^-e` for `|p| = 1.f 2^e`: the power of two with `2^-e |p|` in `[1,
+/// 2)`, from the exponent bits (exact, and no division). Meant for normal
+/// `p` (the elimination checks that its factor is); 0 when `|p| >=
+/// 2^1023` or `p` is not finite.
 #[inline(always)]
 fn pow2_recip(p: f64) -> f64 {
     let e = (p.to_bits() >> 52) & 0x7ff;
@@ -1241,8 +1312,7 @@ fn pow2_recip(p: f64) -> f64 {
 
 /// Solve a 3x3 system in closed form, `x = adj(a) b / det(a)` (the
 /// level trims have three unknowns: about a third of the time of the
-/// elimination, whose divisions and pivot search are one long dependency
-/// chain). `None` when `|det a|` is below `1e-14` of the product of the row
+/// elimination, whose pivot searches are one long dependency chain). `None` when `|det a|` is below `1e-14` of the product of the row
 /// norms (Hadamard's bound, so the test does not depend on the scaling of
 /// the rows), or not finite.
 #[inline]
@@ -2263,11 +2333,11 @@ mod tests {
         let mut rnd = random();
         for case in 0..200 {
             let mut a = SMatrix::<f64, N, N>::from_fn(|_, _| rnd());
-            if case % 3 == 0 {
+            if case % 3 == 0 && N > 1 {
                 a[(0, 0)] = 0.0;
                 a[(1, 1)] = 1e-17;
             }
-            if case % 5 == 0 {
+            if case % 5 == 0 && N > 2 {
                 // rows of very different scale (a moment row against an
                 // angle row)
                 for j in 0..N {
@@ -2275,8 +2345,21 @@ mod tests {
                     a[(N - 1, j)] *= 1e-5;
                 }
             }
+            if case % 7 == 0 {
+                // the whole system scaled far up or down: the fast form's
+                // common factor leaves the normal range, and the dividing
+                // form must give the same solution
+                let f = [1e40, 1e-40, 1e150, 1e-150, 1e300, 1e-300][(case / 7) % 6];
+                a *= f;
+            }
             let b = SVector::<f64, N>::from_fn(|_, _| rnd());
             let b2 = SVector::<f64, N>::from_fn(|_, _| rnd());
+            if case % 3 == 0 && N == 1 {
+                // a 1x1 zero: singular
+                a[(0, 0)] = 0.0;
+                assert!(solve_keeping(&a, &b, &mut Factors::new()).is_none());
+                continue;
+            }
             // (nalgebra's LU over a dynamic copy: its static form needs
             // typenum sizes)
             let reference = nalgebra::DMatrix::from_column_slice(N, N, a.as_slice()).lu();
@@ -2291,7 +2374,8 @@ mod tests {
             let x = solve_keeping(&a, &b, &mut keep)
                 .unwrap_or_else(|| panic!("case {case}: refused {a}"));
             let x2 = keep.solve(&b2).unwrap();
-            let scale = x_ref.amax().max(x2_ref.amax()).max(1.0);
+            // relative to the solution (which scales as 1 / the matrix)
+            let scale = x_ref.amax().max(x2_ref.amax());
             assert!(
                 (x - x_ref).amax() < 1e-9 * scale,
                 "case {case}: {x} against {x_ref}"
@@ -2302,7 +2386,7 @@ mod tests {
             );
             // and the residual of the system itself
             assert!(
-                (a * x - b).amax() < 1e-10 * a.amax() * scale,
+                (a * x - b).amax() < 1e-10 * a.amax() * x.amax().max(1e-300) + 1e-12 * b.amax(),
                 "case {case}: residual"
             );
         }
@@ -2311,11 +2395,15 @@ mod tests {
     /// The division-free elimination and its kept factors against
     /// nalgebra's LU, on matrices that need row exchanges (a zero or tiny
     /// leading diagonal), badly scaled rows, and a singular one.
-    /// Sizes 4, 5, 7 and 8 (the general trims and the turns).
+    /// Sizes 1 to 8 but 3 (3 is solved in closed form), as the general
+    /// trims allow.
     #[test]
     fn elimination_matches_nalgebra_lu() {
+        check_elimination::<1>();
+        check_elimination::<2>();
         check_elimination::<4>();
         check_elimination::<5>();
+        check_elimination::<6>();
         check_elimination::<7>();
         check_elimination::<8>();
         let mut rnd = random();
