@@ -14,7 +14,10 @@
 //!
 //! Each subcommand is one variant of [`Command`] and one function returning
 //! the whole of its standard output as a `String` (so nothing reaches
-//! stdout when it fails); [`run`] maps errors to the exit status:
+//! stdout when it fails), but for `sweep` without `--out`, which [`run`]
+//! streams to stdout row by row (its arguments are checked before the
+//! first row; an interrupted one leaves the rows written so far, and
+//! `--out` writes all or nothing); [`run`] maps errors to the exit status:
 //!
 //! * `0`: success;
 //! * `1`: a failure that is not the input's fault (writing the output, a

@@ -382,15 +382,18 @@ fn sweep_to_stdout_streams_the_rows_of_the_file() {
     std::fs::remove_dir_all(&d).unwrap();
 }
 
-/// A standard output that takes `room` bytes and then fails with `kind`.
+/// A standard output that takes `room` bytes and then fails with `kind`,
+/// and records the largest single write it was offered.
 struct Failing {
     room: usize,
     kind: std::io::ErrorKind,
     got: Vec<u8>,
+    largest: usize,
 }
 
 impl std::io::Write for Failing {
     fn write(&mut self, b: &[u8]) -> std::io::Result<usize> {
+        self.largest = self.largest.max(b.len());
         if self.room == 0 {
             return Err(std::io::Error::new(self.kind, "test writer full"));
         }
@@ -434,6 +437,7 @@ fn sweep_to_stdout_stops_on_a_write_error_and_not_on_a_closed_pipe() {
             room: 5000,
             kind,
             got: Vec::new(),
+            largest: 0,
         };
         let mut err = Vec::new();
         let code = flightlin::cli::run(args.iter(), &mut out, &mut err);
@@ -447,4 +451,33 @@ fn sweep_to_stdout_stops_on_a_write_error_and_not_on_a_closed_pipe() {
             assert!(err.is_empty(), "{err}");
         }
     }
+}
+
+#[test]
+fn sweep_to_stdout_writes_in_chunks_not_all_at_once() {
+    // 1600 rows, about 0.8 MB: streamed, no single write is larger than
+    // the 64 KiB buffer (a sweep that held its output wrote it in one go)
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/aircraft/trainer.toml");
+    let args = [
+        "flightlin",
+        "sweep",
+        path,
+        "--speed",
+        "35:90:40",
+        "--altitude",
+        "0:4000:40",
+    ];
+    let mut out = Failing {
+        room: usize::MAX,
+        kind: std::io::ErrorKind::Other,
+        got: Vec::new(),
+        largest: 0,
+    };
+    let mut err = Vec::new();
+    let code = flightlin::cli::run(args.iter(), &mut out, &mut err);
+    assert_eq!(code, 0, "{}", String::from_utf8_lossy(&err));
+    let text = String::from_utf8(out.got).unwrap();
+    assert_eq!(text.lines().count(), 1 + 1600);
+    assert!(text.len() > 500_000, "{} bytes", text.len());
+    assert!(out.largest <= 1 << 16, "a write of {} bytes", out.largest);
 }

@@ -675,7 +675,9 @@ pub fn sweep_cmd(a: &SweepArgs) -> Result<String> {
             let mut buf = Vec::new();
             let mut io = None;
             stream_rows(job, &mut buf, &mut io)?;
-            Ok(String::from_utf8_lossy(&buf).into_owned())
+            // (the rows are ASCII: no copy)
+            Ok(String::from_utf8(buf)
+                .unwrap_or_else(|e| String::from_utf8_lossy(e.as_bytes()).into_owned()))
         }
         Some(path) => sweep_to_file(job, path),
     }
@@ -696,12 +698,18 @@ pub enum StreamEnd {
 /// memory in use does not grow with the number of points. An error in the
 /// arguments is returned before anything is written; an error writing
 /// `out` (other than a broken pipe, [`StreamEnd::Closed`]) stops the sweep
-/// and is returned as the `std::io::Error`.
+/// and is returned as the `std::io::Error`. No progress bar when standard
+/// output is a terminal (it would draw over the rows). An interrupt
+/// (SIGINT) ends the process with the rows written so far.
 pub fn sweep_to_stdout(
     a: &SweepArgs,
     out: &mut dyn std::io::Write,
 ) -> std::result::Result<StreamEnd, SweepStreamError> {
-    let job = sweep_job(a).map_err(SweepStreamError::Sweep)?;
+    let mut job = sweep_job(a).map_err(SweepStreamError::Sweep)?;
+    // rows streaming to a terminal would be drawn over by the progress bar
+    if std::io::IsTerminal::is_terminal(&std::io::stdout()) {
+        job.bar = None;
+    }
     let mut io = None;
     let r = stream_rows(job, out, &mut io);
     match io {
