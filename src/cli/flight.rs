@@ -554,6 +554,22 @@ struct SweepJob {
 }
 
 impl SweepJob {
+    /// Run the sweep (warm chains unless `--cold`, chunks of four rows per
+    /// thread), handing each finished chunk to `sink`.
+    fn run<F>(&self, sink: F) -> Result<usize>
+    where
+        F: FnMut(&[crate::sweep::SweepPoint]) -> Result<()>,
+    {
+        sweep(
+            &self.ac,
+            &self.speeds,
+            &self.alts,
+            !self.cold,
+            4 * self.threads,
+            sink,
+        )
+    }
+
     /// One output row (CSV or a JSON line), with its newline.
     fn line(&self, p: &crate::sweep::SweepPoint) -> String {
         if self.json {
@@ -745,25 +761,18 @@ fn stream_rows(
             return Err(stop());
         }
     }
-    let trimmed = sweep(
-        &job.ac,
-        &job.speeds,
-        &job.alts,
-        !job.cold,
-        4 * job.threads,
-        |rows| {
-            for p in rows {
-                if let Err(e) = w.write_all(job.line(p).as_bytes()) {
-                    *io = Some(e);
-                    return Err(stop());
-                }
+    let trimmed = job.run(|rows| {
+        for p in rows {
+            if let Err(e) = w.write_all(job.line(p).as_bytes()) {
+                *io = Some(e);
+                return Err(stop());
             }
-            if let Some(b) = &job.bar {
-                b.inc(rows.len() as u64);
-            }
-            Ok(())
-        },
-    )?;
+        }
+        if let Some(b) = &job.bar {
+            b.inc(rows.len() as u64);
+        }
+        Ok(())
+    })?;
     if let Err(e) = w.flush() {
         *io = Some(e);
         return Err(stop());
@@ -807,27 +816,20 @@ fn sweep_to_file(job: SweepJob, path: &Path) -> Result<String> {
         if !job.json {
             writeln!(w, "{}", csv_header()).map_err(|e| io_err(e, &tmp))?;
         }
-        let trimmed = sweep(
-            &job.ac,
-            &job.speeds,
-            &job.alts,
-            !job.cold,
-            4 * job.threads,
-            |rows| {
-                if interrupt::requested() {
-                    return Err(stopped(done));
-                }
-                done += rows.len() as u64;
-                for p in rows {
-                    w.write_all(job.line(p).as_bytes())
-                        .map_err(|e| io_err(e, &tmp))?;
-                }
-                if let Some(b) = &job.bar {
-                    b.inc(rows.len() as u64);
-                }
-                Ok(())
-            },
-        )?;
+        let trimmed = job.run(|rows| {
+            if interrupt::requested() {
+                return Err(stopped(done));
+            }
+            done += rows.len() as u64;
+            for p in rows {
+                w.write_all(job.line(p).as_bytes())
+                    .map_err(|e| io_err(e, &tmp))?;
+            }
+            if let Some(b) = &job.bar {
+                b.inc(rows.len() as u64);
+            }
+            Ok(())
+        })?;
         w.flush().map_err(|e| io_err(e, &tmp))?;
         if interrupt::requested() {
             return Err(stopped(done));
