@@ -521,7 +521,7 @@ where
         // grow with the number of points)
         Some(Command::Sweep(a)) if a.out.is_none() => {
             return match flight::sweep_to_stdout(a, out) {
-                Ok(_) => EXIT_OK,
+                Ok(()) => EXIT_OK,
                 Err(flight::SweepStreamError::Write(e)) => {
                     let _ = writeln!(err, "flightlin: error: cannot write the output: {e}");
                     EXIT_FAILURE

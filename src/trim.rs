@@ -1126,11 +1126,9 @@ fn solve_keeping<const N: usize>(
     keep: &mut Factors<N>,
 ) -> Option<SVector<f64, N>> {
     if N == 3 {
-        let x = solve3(
-            &a.fixed_view::<3, 3>(0, 0).into_owned(),
-            &[b[0], b[1], b[2]],
-        )?;
-        keep.a3 = a.fixed_view::<3, 3>(0, 0).into_owned();
+        let a3 = a.fixed_view::<3, 3>(0, 0).into_owned();
+        let x = solve3(&a3, &[b[0], b[1], b[2]])?;
+        keep.a3 = a3;
         return Some(SVector::from_fn(|i, _| x[i]));
     }
     // a NaN or an infinity refuses the system outright

@@ -699,28 +699,19 @@ pub fn sweep_cmd(a: &SweepArgs) -> Result<String> {
     }
 }
 
-/// How a sweep streamed to standard output ended.
-#[derive(Debug)]
-pub enum StreamEnd {
-    /// Every row was written.
-    Done,
-    /// The reader went away (a broken pipe, as from `| head`): the sweep
-    /// stopped there, which is not an error.
-    Closed,
-}
-
 /// `flightlin sweep` without `--out`: check the arguments, then write the
 /// header and every row to `out` as the chunks of the sweep finish, so the
 /// memory in use does not grow with the number of points. An error in the
-/// arguments is returned before anything is written; an error writing
-/// `out` (other than a broken pipe, [`StreamEnd::Closed`]) stops the sweep
-/// and is returned as the `std::io::Error`. No progress bar when standard
+/// arguments is returned before anything is written. A broken pipe (the
+/// reader went away, as from `| head`) stops the sweep there and is not an
+/// error; any other error writing `out` stops it and is returned as the
+/// `std::io::Error`. No progress bar when standard
 /// output is a terminal (it would draw over the rows). An interrupt
 /// (SIGINT) ends the process with the rows written so far.
 pub fn sweep_to_stdout(
     a: &SweepArgs,
     out: &mut dyn std::io::Write,
-) -> std::result::Result<StreamEnd, SweepStreamError> {
+) -> std::result::Result<(), SweepStreamError> {
     let mut job = sweep_job(a).map_err(SweepStreamError::Sweep)?;
     // rows streaming to a terminal would be drawn over by the progress bar
     if std::io::IsTerminal::is_terminal(&std::io::stdout()) {
@@ -729,9 +720,9 @@ pub fn sweep_to_stdout(
     let mut io = None;
     let r = stream_rows(job, out, &mut io);
     match io {
-        Some(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(StreamEnd::Closed),
+        Some(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
         Some(e) => Err(SweepStreamError::Write(e)),
-        None => r.map(|_| StreamEnd::Done).map_err(SweepStreamError::Sweep),
+        None => r.map(|_| ()).map_err(SweepStreamError::Sweep),
     }
 }
 
