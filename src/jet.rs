@@ -302,11 +302,18 @@ pub fn jacobian_of<const R: usize, const N: usize>(
 }
 
 /// A vector dual number type with `N` derivative directions that can seed
-/// a real vector and read back a Jacobian: implemented by [`Jet64<N>`] and
-/// by `num-dual`'s `DualSVec64<N>`, so that a solver can pick the faster of
-/// the two for its size (measured on the trainer's trims: the jet for up to
-/// 3 directions and for the 6 of the reduced turn, `DualSVec64`, which skips
-/// the derivative work of constants, for the others).
+/// a real vector and read back a Jacobian: implemented by `num-dual`'s
+/// `DualSVec64<N>` and by [`Jet64<W>`] for any `W >= N` (the first `N`
+/// directions seeded, the others left zero: a jet padded to a whole SIMD
+/// vector of partials), so that a solver can pick the fastest for its size
+/// (measured on the trainer's trims: a `Jet64<4>` for 3 unknowns, a
+/// `Jet64<6>` for the 6 of the reduced turn, `DualSVec64`, which skips the
+/// derivative work of constants, for the others).
+///
+/// # Panics
+///
+/// `seed_vector` of a `Jet64<W>` with fewer directions than unknowns (`W <
+/// N`) panics: it could not seed them all.
 pub trait ForwardDual<const N: usize>: crate::scalar::Scalar {
     /// Lift a real vector with the identity seed.
     fn seed_vector(v: &SVector<f64, N>) -> SVector<Self, N>;
@@ -315,14 +322,17 @@ pub trait ForwardDual<const N: usize>: crate::scalar::Scalar {
     fn jacobian<const R: usize>(f: &SVector<Self, R>) -> nalgebra::SMatrix<f64, R, N>;
 }
 
-impl<const N: usize> ForwardDual<N> for Jet64<N> {
+impl<const N: usize, const W: usize> ForwardDual<N> for Jet64<W> {
     #[inline]
     fn seed_vector(v: &SVector<f64, N>) -> SVector<Self, N> {
-        seed(v)
+        // (a run-time check, folded away: a solver's dispatch on `N`
+        // instantiates the padded jet in branches it never takes)
+        assert!(N <= W, "a Jet64<{W}> cannot seed {N} unknowns");
+        SVector::from_fn(|i, _| Jet64::variable(v[i], i))
     }
     #[inline]
     fn jacobian<const R: usize>(f: &SVector<Self, R>) -> nalgebra::SMatrix<f64, R, N> {
-        jacobian_of(f)
+        nalgebra::SMatrix::from_fn(|i, k| f[i].eps.0[k])
     }
 }
 

@@ -1578,12 +1578,16 @@ struct Solved<const N: usize> {
 
 /// Whether the Newton iteration for `n` unknowns uses [`Jet64`] rather
 /// than `DualSVec64`. Measured on the trainer: with 3 unknowns (the level
-/// trims) the jet halves the trim time; with 6 (the reduced coordinated
+/// trims) the jet halves the trim time, and padding it to a `Jet64<4>`
+/// (its partials one 256-bit vector) takes another 7 % off W2 on an AVX2
+/// machine (seventh session); with 6 (the reduced coordinated
 /// turn) the turn takes 1.6 us with the jet against 2.7 us with
 /// `DualSVec64<6>` (2.4 us with a `DualSVec64<8>`, 2.1 us with a
 /// `Jet64<8>` and 2.06 us with a `Jet64<7>`, each seeded in its first six
-/// directions); with 8 (the full turn) the jet is about 15 % slower. Sizes
-/// not measured (general trims of 4, 5 or 7 unknowns) keep `DualSVec64`.
+/// directions; on the AVX2 machine of the seventh session a `Jet64<8>`
+/// took W3 from 2.4 to 3.0 us); with 8 (the full turn) the jet is about
+/// 15 % slower. Sizes not measured (general trims of 4, 5 or 7 unknowns)
+/// keep `DualSVec64`.
 const fn uses_jet(n: usize) -> bool {
     n <= 3 || n == 6
 }
@@ -1598,7 +1602,10 @@ fn newton<A: AeroModel, const N: usize>(
     z0: SVector<f64, N>,
     opts: &TrimOptions,
 ) -> Result<Solved<N>> {
-    if uses_jet(N) {
+    if N == 3 {
+        // padded to one 256-bit vector of partials (measured: W2 -7 %)
+        newton_with::<A, Jet64<4>, N, ROW_WIDTH>(ac, sc, setup, par, z0, opts)
+    } else if uses_jet(N) {
         newton_with::<A, Jet64<N>, N, ROW_WIDTH>(ac, sc, setup, par, z0, opts)
     } else if N <= ROW_WIDTH {
         newton_with::<A, DualSVec64<N>, N, ROW_WIDTH>(ac, sc, setup, par, z0, opts)

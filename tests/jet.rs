@@ -10,7 +10,7 @@ mod common;
 
 use flightlin::buildup::load;
 use flightlin::equations::residual;
-use flightlin::jet::{jacobian_of as jet_jacobian, seed as jet_seed, Jet64};
+use flightlin::jet::{jacobian_of as jet_jacobian, seed as jet_seed, ForwardDual, Jet64};
 use flightlin::linearize::{jacobian_of as dual_jacobian, seed as dual_seed};
 use flightlin::scalar::Scalar;
 use flightlin::trim::{trim, FlightCondition, TrimOptions};
@@ -135,6 +135,49 @@ proptest! {
         let fj = residual(&rigid, &jet_seed(&xdot), &x.map(Jet64::<9>::from_re), &uu.map(Jet64::<9>::from_re));
         let fd = residual(&rigid, &dual_seed(&xdot), &x.map(DualSVec64::<9>::from_re), &uu.map(DualSVec64::<9>::from_re));
         prop_assert_eq!(jet_jacobian(&fj), dual_jacobian(&fd));
+    }
+
+    /// A jet padded beyond its unknowns (`Jet64<4>` for 3, as the level
+    /// trims use it, and `Jet64<8>` for 6) through `ForwardDual`: the
+    /// Jacobian of its seeded directions equals `DualSVec64`'s, and the
+    /// padding directions stay exactly zero.
+    #[test]
+    fn padded_jets_match_dual_vec(
+        u in 20.0f64..90.0, w in -10.0f64..15.0, q in -1.0f64..1.0,
+        theta in -1.2f64..1.2,
+        ctl in prop::array::uniform4(-0.3f64..0.3),
+    ) {
+        let ac = load(concat!(env!("CARGO_MANIFEST_DIR"), "/aircraft/trainer.toml")).unwrap();
+        let rigid = ac.at_density(1.1);
+        // unknowns (U, W, theta) of a longitudinal state
+        let z = SVector::<f64, 3>::new(u, w, theta);
+        let uu = SVector::<f64, 4>::from(ctl);
+        fn run<J: ForwardDual<3>>(
+            rigid: &flightlin::equations::RigidAircraft<&flightlin::buildup::BuildUp>,
+            z: &SVector<f64, 3>,
+            q: f64,
+            uu: &SVector<f64, 4>,
+        ) -> SVector<J, 9> {
+            let s = J::seed_vector(z);
+            let c = |v: f64| J::from(v);
+            let x = SVector::<J, 9>::from_column_slice(&[
+                s[0], c(0.0), s[1], c(0.0), c(q), c(0.0), c(0.0), s[2], c(0.0),
+            ]);
+            residual(rigid, &SVector::<J, 9>::from_element(c(0.0)), &x, &uu.map(c))
+        }
+        let fj = run::<Jet64<4>>(&rigid, &z, q, &uu);
+        let fd = run::<DualSVec64<3>>(&rigid, &z, q, &uu);
+        prop_assert_eq!(<Jet64<4> as ForwardDual<3>>::jacobian(&fj), dual_jacobian(&fd));
+        for f in fj.iter() {
+            prop_assert_eq!(f.eps.0[3], 0.0);
+        }
+        let z6 = SVector::<f64, 6>::from_column_slice(&[u, w, theta, ctl[0], ctl[1], ctl[2]]);
+        let s8 = <Jet64<8> as ForwardDual<6>>::seed_vector(&z6);
+        let s6 = dual_seed(&z6);
+        for k in 0..6 {
+            prop_assert_eq!(s8[k].re, s6[k].re);
+            prop_assert_eq!(s8[k].partials(), std::array::from_fn(|i| if i == k { 1.0 } else { 0.0 }));
+        }
     }
 }
 
