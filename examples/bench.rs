@@ -15,6 +15,9 @@
 //! on stdout; without `--json` a readable table. `--quick` runs a few
 //! repetitions on a 10 x 10 grid (for CI: it checks that the benchmark runs,
 //! it does not judge times). Times are medians over batches.
+//! `--profile W1|W2|W3|W4` runs one workload in a loop for 5 s (for a
+//! profiler), `--profile W2 --calls N` exactly N times (for instruction
+//! counts).
 
 use flightlin::buildup::load;
 use flightlin::equations::residual;
@@ -92,9 +95,24 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 
     if let Some(w) = profile {
         let w3c = FlightCondition::turn_rate(60.0, 1000.0, 0.1);
+        // `--calls N`: exactly N calls (for instruction counts under
+        // `valgrind --tool=callgrind`), else calls for 5 s
+        let calls: Option<usize> = args
+            .iter()
+            .position(|a| a == "--calls")
+            .and_then(|i| args.get(i + 1))
+            .map(|n| n.parse())
+            .transpose()?;
+        let (rounds, per_round) = match calls {
+            Some(n) => (1, n),
+            None => (usize::MAX, 1000),
+        };
         let s = Instant::now();
-        while s.elapsed().as_secs_f64() < 5.0 {
-            for _ in 0..1000 {
+        for _ in 0..rounds {
+            if calls.is_none() && s.elapsed().as_secs_f64() >= 5.0 {
+                break;
+            }
+            for _ in 0..per_round {
                 match w.as_str() {
                     "W1" => {
                         let r = linearize_rigid_fast(&rigid, black_box(&x0), black_box(&u0));

@@ -841,8 +841,8 @@ impl BuildUp {
         let uw2 = u * u + w * w;
         let va2 = uw2 + v * v;
         let va = va2.sqrt();
-        let alpha = w.atan2(u);
-        let beta = (v / va).asin();
+        let alpha = crate::scalar::atan2(w, u);
+        let beta = crate::scalar::asin(v / va);
         let alphadot = (u * air.v_dot[2] - w * air.v_dot[0]) / uw2;
         let g = &self.geometry;
         let inv2v = va.recip() * 0.5;

@@ -156,7 +156,7 @@ pub fn euler_rates<D: Scalar>(e: &Vector3<D>, omega: &Vector3<D>) -> Result<Vect
 /// `R = R1(phi) R2(theta) R3(psi)`; orthonormal with determinant 1.
 pub fn ned_to_body<D: Scalar>(e: &Vector3<D>) -> Matrix3<D> {
     let EulerTrig { sf, cf, st, ct } = EulerTrig::of(e);
-    let (sp, cp) = e[PSI].sin_cos();
+    let (sp, cp) = sin_cos(e[PSI]);
     Matrix3::new(
         ct * cp,
         ct * sp,

@@ -33,19 +33,80 @@ pub fn re<D: Scalar>(x: D) -> f64 {
     x.re()
 }
 
-/// `(sin x, cos x)`, equal bit for bit to `x.sin_cos()`, without the
-/// library call when `x` is exactly zero (a wings-level bank angle, a zero
-/// sideslip) and the scalar carries at most first derivatives: `sin 0 = 0`
-/// with derivative `cos 0 = 1` times that of `x`, which is `x` itself, and
-/// `cos 0 = 1` with derivative `-sin 0` times that of `x`, which is
-/// `x * (-x_re) + 1` (`-sin(+-0)` is `-+0`: the signs of the zeros match
-/// too). Scalars with second derivatives take the library path
-/// (`cos'' 0 = -1`).
+/// `(sin x, cos x)`. For scalars with at most first derivatives (`f64`,
+/// `num-dual`'s `Dual64`/`DualVec`, [`crate::jet::Jet`]) the values come
+/// from the pure-Rust `libm` crate (musl's kernels, error below 1 ulp), and
+/// the derivative part is the exact chain rule, `d sin = cos dx`, `d cos =
+/// -sin dx`; scalars with second derivatives take `x.sin_cos()`. The
+/// reason is speed: glibc's `sincos` saves and restores the rounding mode
+/// around every call (`stmxcsr`/`ldmxcsr`), which made it 12 ns against
+/// libm's 5.4 ns on the AMD EPYC (Zen 3) of the seventh session.
+///
+/// At `x` exactly zero (a wings-level bank angle, a zero sideslip) there
+/// is no call at all: `sin 0 = 0` with derivative `cos 0 = 1` times that of
+/// `x`, which is `x` itself, and `cos 0 = 1` with derivative `-sin 0` times
+/// that of `x`, which is `x * (-x_re) + 1` (`-sin(+-0)` is `-+0`: the signs
+/// of the zeros match too).
 #[inline(always)]
 pub fn sin_cos<D: Scalar>(x: D) -> (D, D) {
-    if D::NDERIV <= 1 && x.re() == 0.0 {
-        (x, x * (-x.re()) + 1.0)
+    if D::NDERIV <= 1 {
+        let r = x.re();
+        if r == 0.0 {
+            return (x, x * (-r) + 1.0);
+        }
+        let (s, c) = libm::sincos(r);
+        first_order2(x, r, (s, c), c, -s)
     } else {
         x.sin_cos()
     }
+}
+
+/// `atan2(y, x)` (rad, in `(-pi, pi]`), with the value from `libm` for
+/// first-order scalars (see [`sin_cos`]) and the exact derivative `(x dy -
+/// y dx) / (x^2 + y^2)`; scalars with second derivatives take
+/// `y.atan2(x)`.
+#[inline(always)]
+pub fn atan2<D: Scalar>(y: D, x: D) -> D {
+    if D::NDERIV <= 1 {
+        let (yr, xr) = (y.re(), x.re());
+        let a = libm::atan2(yr, xr);
+        if D::NDERIV == 0 {
+            return D::from(a);
+        }
+        let inv = (xr * xr + yr * yr).recip();
+        // `y - yr`, `x - xr`: value exactly 0, derivative that of y, x
+        (y - yr) * (xr * inv) - (x - xr) * (yr * inv) + a
+    } else {
+        y.atan2(x)
+    }
+}
+
+/// `asin(x)` (rad), with the value from `libm` for first-order scalars (see
+/// [`sin_cos`]) and the exact derivative `dx / sqrt(1 - x^2)`; scalars with
+/// second derivatives take `x.asin()`.
+#[inline(always)]
+pub fn asin<D: Scalar>(x: D) -> D {
+    if D::NDERIV <= 1 {
+        let r = x.re();
+        let a = libm::asin(r);
+        if D::NDERIV == 0 {
+            return D::from(a);
+        }
+        (x - r) * (1.0 - r * r).sqrt().recip() + a
+    } else {
+        x.asin()
+    }
+}
+
+/// Two functions of `x` to first order from their values `f = (f0, g0)`
+/// and derivatives `df`, `dg` at `r = re(x)`: `f0 + df (x - r)`, `g0 + dg
+/// (x - r)` (`x - r` has the value 0 exactly and the derivative part of
+/// `x`); for `f64` (no derivative part) just the values.
+#[inline(always)]
+fn first_order2<D: Scalar>(x: D, r: f64, f: (f64, f64), df: f64, dg: f64) -> (D, D) {
+    if D::NDERIV == 0 {
+        return (D::from(f.0), D::from(f.1));
+    }
+    let dx = x - r;
+    (dx * df + f.0, dx * dg + f.1)
 }

@@ -1072,8 +1072,8 @@ fn turn_attitude_trig<D: Scalar>(sa: D, ca: D, sb: D, cb: D, sg: D, gg: D) -> Tu
     let td = aa * aa - sg2;
     let tinv = (tn * tn + td * td).sqrt().recip();
     TurnAttitude {
-        phi: num.atan2(den),
-        theta: tn.atan2(td),
+        phi: crate::scalar::atan2(num, den),
+        theta: crate::scalar::atan2(tn, td),
         trig: EulerTrig {
             sf,
             cf,
@@ -2756,9 +2756,10 @@ mod tests {
             assert!(climb.abs() < 1e-13, "case {case}: climb rate / V {climb}");
             assert!(ny.abs() < 1e-13, "case {case}: lateral load {ny}");
             let trig = EulerTrig::of(&Vector3::new(phi, theta, 0.0));
-            let (sa, ca) = alpha.sin_cos();
-            let (sb, cb) = beta.sin_cos();
-            let t = turn_attitude_trig(sa, ca, sb, cb, gamma.sin(), rate * v * (1.0 / g));
+            // (the same sines and cosines as `coordinated_turn_attitude`)
+            let (sa, ca) = sin_cos(alpha);
+            let (sb, cb) = sin_cos(beta);
+            let t = turn_attitude_trig(sa, ca, sb, cb, sin_cos(gamma).0, rate * v * (1.0 / g));
             assert_eq!((t.phi, t.theta), (phi, theta));
             for (a, b) in [
                 (t.trig.sf, trig.sf),

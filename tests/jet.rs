@@ -219,47 +219,87 @@ fn level_trim_with_jets_matches_the_published_values() {
     assert!((t.controls[0] - 4.710302326921375e-01).abs() < 1e-13);
 }
 
-/// `scalar::sin_cos` equals `sin_cos()` bit for bit at +0 and -0 (where it
-/// skips the library) and elsewhere, for f64 and the first-order duals; a
-/// second-order dual keeps `cos'' 0 = -1`.
+/// `scalar::sin_cos`, `atan2` and `asin` (values from the `libm` crate,
+/// derivatives by the chain rule): for `f64` the values are libm's bit for
+/// bit and within 1 ulp of the standard library's (glibc's); for the
+/// first-order jets and duals the values are the same and every partial
+/// equals `num-dual`'s own derivative (`x.sin_cos()`, `y.atan2(x)`,
+/// `x.asin()`) to 2 ulp; the signs of zeros are kept; second-order duals
+/// take `num-dual`'s path (`cos'' 0 = -1`).
 #[test]
-fn sin_cos_at_zero_is_exact() {
-    use flightlin::scalar::sin_cos;
+fn elementary_functions_match_num_dual() {
+    use flightlin::scalar::{asin, atan2, sin_cos};
     use num_dual::{Dual2_64, Dual64};
-    for x in [0.0f64, -0.0, 1e-300, 0.3, -2.0] {
+    let close = |a: f64, b: f64, what: &str| {
+        assert!(
+            a == b || (a - b).abs() <= 2.0 * f64::EPSILON * a.abs().max(b.abs()),
+            "{what}: {a:e} against {b:e}"
+        );
+    };
+    let djet = |a: &Jet64<N>, b: &Jet64<N>, what: &str| {
+        close(a.re, b.re, what);
+        for k in 0..N {
+            close(a.eps.0[k], b.eps.0[k], what);
+        }
+    };
+    let dvec = |a: &DualSVec64<N>, b: &DualSVec64<N>, what: &str| {
+        let e = |x: &DualSVec64<N>| x.eps.unwrap_generic(nalgebra::Const::<N>, nalgebra::U1);
+        close(a.re, b.re, what);
+        let (ea, eb) = (e(a), e(b));
+        for k in 0..N {
+            close(ea[k], eb[k], what);
+        }
+    };
+    for x in [0.0f64, -0.0, 1e-300, 0.3, -0.7, 0.9999, -2.0, 1e5] {
+        // f64: libm's values, and within 1 ulp of glibc's
         let (a, b) = sin_cos(x);
+        assert_eq!((a.to_bits(), b.to_bits()), {
+            let (s, c) = libm::sincos(x);
+            (s.to_bits(), c.to_bits())
+        });
         let (c, d) = x.sin_cos();
-        assert_eq!(
-            (a.to_bits(), b.to_bits()),
-            (c.to_bits(), d.to_bits()),
-            "f64 at {x}"
-        );
-        let j = jet(x, [1.0, -2.5, 0.0]);
-        let (a, b) = sin_cos(j);
-        let (c, d) = j.sin_cos();
-        assert_eq!(
-            (a.re.to_bits(), b.re.to_bits()),
-            (c.re.to_bits(), d.re.to_bits())
-        );
-        let jbits = |x: &Jet64<N>| x.partials().map(f64::to_bits);
-        assert_eq!(jbits(&a), jbits(&c), "jet sin at {x}");
-        assert_eq!(jbits(&b), jbits(&d), "jet cos at {x}");
-        let v = dual(x, [1.0, -2.5, 0.0]);
-        let (a, b) = sin_cos(v);
-        let (c, d) = v.sin_cos();
-        let bits = |x: &DualSVec64<N>| {
-            let e = x.eps.unwrap_generic(nalgebra::Const::<N>, nalgebra::U1);
-            (x.re.to_bits(), e.map(f64::to_bits))
-        };
-        assert_eq!(bits(&a), bits(&c), "dual sin at {x}");
-        assert_eq!(bits(&b), bits(&d), "dual cos at {x}");
+        close(a, c, "sin");
+        close(b, d, "cos");
+        if x == 0.0 {
+            assert_eq!(a.to_bits(), x.to_bits(), "sin keeps the sign of {x}");
+        }
+        let y = 0.4 - 0.3 * x;
+        let t = atan2(x, y);
+        assert_eq!(t.to_bits(), libm::atan2(x, y).to_bits());
+        close(t, x.atan2(y), "atan2");
+        if x.abs() <= 1.0 {
+            assert_eq!(asin(x).to_bits(), libm::asin(x).to_bits());
+            close(asin(x), x.asin(), "asin");
+        }
+        // first-order jets and duals: num-dual's derivatives
+        let (jx, jy) = (jet(x, [1.0, -2.5, 0.0]), jet(y, [0.5, 3.0, 0.0]));
+        let (a, b) = sin_cos(jx);
+        let (c, d) = jx.sin_cos();
+        djet(&a, &c, "jet sin");
+        djet(&b, &d, "jet cos");
+        djet(&atan2(jx, jy), &jx.atan2(jy), "jet atan2");
+        let (vx, vy) = (dual(x, [1.0, -2.5, 0.0]), dual(y, [0.5, 3.0, 0.0]));
+        let (a, b) = sin_cos(vx);
+        let (c, d) = vx.sin_cos();
+        dvec(&a, &c, "dual sin");
+        dvec(&b, &d, "dual cos");
+        dvec(&atan2(vx, vy), &vx.atan2(vy), "dual atan2");
+        if x.abs() < 1.0 {
+            djet(&asin(jx), &jx.asin(), "jet asin");
+            dvec(&asin(vx), &vx.asin(), "dual asin");
+        }
         let s = Dual64::from(x).derivative();
         let (a, b) = sin_cos(s);
         let (c, d) = s.sin_cos();
-        assert_eq!((a.re, a.eps, b.re, b.eps), (c.re, c.eps, d.re, d.eps));
+        for (p, q) in [(a.re, c.re), (a.eps, c.eps), (b.re, d.re), (b.eps, d.eps)] {
+            close(p, q, "Dual64 sin_cos");
+        }
     }
     // second order: cos(x) = 1 - x^2/2 + ..., so d2/dx2 cos at 0 is -1
     let h = Dual2_64::from(0.0).derivative();
     let (_, c) = sin_cos(h);
     assert_eq!(c.v2, -1.0);
+    let h = Dual2_64::from(0.5).derivative();
+    // d2/dx2 asin = x / (1 - x^2)^(3/2)
+    assert!((asin(h).v2 - 0.5 / 0.75f64.powf(1.5)).abs() < 1e-15);
 }
