@@ -654,6 +654,10 @@ impl Term {
 pub struct Coefficient {
     terms: Vec<Term>,
     ops: Vec<Op>,
+    /// The `(index, gain)` of every operation when all are linear (the
+    /// common case, the trainer's), else empty: evaluated without matching
+    /// on the operation.
+    linear: Vec<(usize, f64)>,
     constant: f64,
     has_tables: bool,
 }
@@ -689,9 +693,18 @@ impl Coefficient {
             ops.push(Op::Term(k));
         }
         let has_tables = terms.iter().any(|t| t.table.is_some());
+        let linear = ops
+            .iter()
+            .map(|op| match *op {
+                Op::Linear(i, gain) => Some((i, gain)),
+                Op::Term(_) => None,
+            })
+            .collect::<Option<Vec<_>>>()
+            .unwrap_or_default();
         Self {
             terms,
             ops,
+            linear,
             constant,
             has_tables,
         }
@@ -721,6 +734,13 @@ impl Coefficient {
     #[inline]
     pub fn eval<D: Scalar>(&self, vars: &[D; N_VARIABLES]) -> D {
         let mut s = D::zero();
+        if self.linear.len() == self.ops.len() {
+            // all linear (same operations, same order)
+            for &(i, gain) in &self.linear {
+                s += vars[i] * gain;
+            }
+            return s + self.constant;
+        }
         for op in &self.ops {
             match *op {
                 // the common linear term, accumulated in place (no

@@ -1230,15 +1230,16 @@ fn solve_linear<const N: usize>(
 const ROW_WIDTH: usize = 8;
 
 /// The factors of a Newton matrix kept for more right-hand sides (the
-/// chord steps): for 3 unknowns the matrix itself (solved in closed form by
-/// [`solve3`] each time), otherwise the factors of [`solve_keeping`]'s
-/// elimination.
+/// chord steps): for 3 unknowns its closed-form inverse ([`Inverse3`]),
+/// otherwise the factors of [`solve_keeping`]'s elimination.
 ///
 /// `W` is the length of the stored rows, `W >= N` (the columns from `N` on
 /// are zero padding, see [`ROW_WIDTH`]).
 struct Factors<const N: usize, const W: usize> {
-    /// `N == 3`: the matrix.
-    a3: Matrix3<f64>,
+    /// `N == 3`: the closed-form inverse, when `closed3` (else the 3x3
+    /// was eliminated like the others: see [`solve_keeping`]).
+    a3: Inverse3,
+    closed3: bool,
     /// The eliminated rows in pivot order: row `k` holds the (scaled) upper
     /// factor from column `k` on; the entries left of it are dead.
     m: [[f64; W]; N],
@@ -1258,7 +1259,11 @@ struct Factors<const N: usize, const W: usize> {
 impl<const N: usize, const W: usize> Factors<N, W> {
     fn new() -> Self {
         Self {
-            a3: Matrix3::zeros(),
+            a3: Inverse3 {
+                adj: [[0.0; 3]; 3],
+                inv_det: 0.0,
+            },
+            closed3: false,
             m: [[0.0; W]; N],
             l: [[0.0; W]; N],
             piv: [0.0; N],
@@ -1271,8 +1276,8 @@ impl<const N: usize, const W: usize> Factors<N, W> {
     /// which must have succeeded (a failed one leaves them partly
     /// overwritten).
     fn solve(&self, b: &SVector<f64, N>) -> Option<SVector<f64, N>> {
-        if N == 3 {
-            let x = solve3(&self.a3, &[b[0], b[1], b[2]])?;
+        if N == 3 && self.closed3 {
+            let x = self.a3.apply(&[b[0], b[1], b[2]]);
             return Some(SVector::from_fn(|i, _| x[i]));
         }
         // the row operations of the elimination on b
@@ -1322,10 +1327,16 @@ fn solve_keeping<const N: usize, const W: usize>(
     keep: &mut Factors<N, W>,
 ) -> Option<SVector<f64, N>> {
     if N == 3 {
-        let a3 = a.fixed_view::<3, 3>(0, 0).into_owned();
-        let x = solve3(&a3, &[b[0], b[1], b[2]])?;
-        keep.a3 = a3;
-        return Some(SVector::from_fn(|i, _| x[i]));
+        // closed form; a matrix it refuses (singular, or entries so large
+        // or small that its products leave the range) goes to the
+        // elimination below, which refuses a singular one too
+        keep.closed3 = false;
+        if let Some(inv) = Inverse3::of(&a.fixed_view::<3, 3>(0, 0).into_owned()) {
+            keep.a3 = inv;
+            keep.closed3 = true;
+            let x = inv.apply(&[b[0], b[1], b[2]]);
+            return Some(SVector::from_fn(|i, _| x[i]));
+        }
     }
     // a NaN or an infinity refuses the system outright
     if !all_finite(a.as_slice()) {
@@ -1512,36 +1523,63 @@ fn pow2_recip(p: f64) -> f64 {
     f64::from_bits(2046u64.saturating_sub(e) << 52)
 }
 
-/// Solve a 3x3 system in closed form, `x = adj(a) b / det(a)` (the
-/// level trims have three unknowns: about a third of the time of the
-/// elimination, whose pivot searches are one long dependency chain). `None` when `|det a|` is below `1e-14` of the product of the row
-/// norms (Hadamard's bound, so the test does not depend on the scaling of
-/// the rows), or not finite.
-#[inline]
-fn solve3(a: &Matrix3<f64>, b: &[f64; 3]) -> Option<[f64; 3]> {
-    let m = |i: usize, j: usize| a[(i, j)];
-    // cofactors
-    let c00 = m(1, 1) * m(2, 2) - m(1, 2) * m(2, 1);
-    let c01 = m(1, 2) * m(2, 0) - m(1, 0) * m(2, 2);
-    let c02 = m(1, 0) * m(2, 1) - m(1, 1) * m(2, 0);
-    let c10 = m(0, 2) * m(2, 1) - m(0, 1) * m(2, 2);
-    let c11 = m(0, 0) * m(2, 2) - m(0, 2) * m(2, 0);
-    let c12 = m(0, 1) * m(2, 0) - m(0, 0) * m(2, 1);
-    let c20 = m(0, 1) * m(1, 2) - m(0, 2) * m(1, 1);
-    let c21 = m(0, 2) * m(1, 0) - m(0, 0) * m(1, 2);
-    let c22 = m(0, 0) * m(1, 1) - m(0, 1) * m(1, 0);
-    let det = m(0, 0) * c00 + m(0, 1) * c01 + m(0, 2) * c02;
-    let row = |i: usize| (m(i, 0) * m(i, 0) + m(i, 1) * m(i, 1) + m(i, 2) * m(i, 2)).sqrt();
-    let bound = row(0) * row(1) * row(2);
-    if !(bound.is_finite() && below(1e-14 * bound, det.abs())) {
-        return None;
+/// A 3x3 matrix inverted in closed form, `a^-1 = adj(a) / det(a)`: the
+/// adjugate (row `i` gives `x_i`) and `1 / det(a)`.
+#[derive(Clone, Copy)]
+struct Inverse3 {
+    adj: [[f64; 3]; 3],
+    inv_det: f64,
+}
+
+impl Inverse3 {
+    /// The closed-form inverse of `a` (the level trims have three unknowns:
+    /// about a third of the time of the elimination, whose pivot searches
+    /// are one long dependency chain). `None` when `|det a|` is below
+    /// `1e-14` of the product of the row norms (Hadamard's bound, so the
+    /// test does not depend on the scaling of the rows), or not finite. The
+    /// bound is compared squared (`1e-28 prod |a_i|^2 < det^2`, no square
+    /// roots) while that product is a normal number well inside the range,
+    /// else with the norms themselves.
+    #[inline]
+    fn of(a: &Matrix3<f64>) -> Option<Self> {
+        let m = |i: usize, j: usize| a[(i, j)];
+        // cofactors
+        let c00 = m(1, 1) * m(2, 2) - m(1, 2) * m(2, 1);
+        let c01 = m(1, 2) * m(2, 0) - m(1, 0) * m(2, 2);
+        let c02 = m(1, 0) * m(2, 1) - m(1, 1) * m(2, 0);
+        let c10 = m(0, 2) * m(2, 1) - m(0, 1) * m(2, 2);
+        let c11 = m(0, 0) * m(2, 2) - m(0, 2) * m(2, 0);
+        let c12 = m(0, 1) * m(2, 0) - m(0, 0) * m(2, 1);
+        let c20 = m(0, 1) * m(1, 2) - m(0, 2) * m(1, 1);
+        let c21 = m(0, 2) * m(1, 0) - m(0, 0) * m(1, 2);
+        let c22 = m(0, 0) * m(1, 1) - m(0, 1) * m(1, 0);
+        let det = m(0, 0) * c00 + m(0, 1) * c01 + m(0, 2) * c02;
+        let row2 = |i: usize| m(i, 0) * m(i, 0) + m(i, 1) * m(i, 1) + m(i, 2) * m(i, 2);
+        let bound2 = row2(0) * row2(1) * row2(2);
+        let regular = if bound2.is_normal() && bound2 > 1e-250 && bound2 < 1e250 {
+            below(1e-28 * bound2, det * det)
+        } else {
+            let bound = row2(0).sqrt() * row2(1).sqrt() * row2(2).sqrt();
+            bound.is_finite() && below(1e-14 * bound, det.abs())
+        };
+        if !(regular && det.is_finite()) {
+            return None;
+        }
+        Some(Self {
+            adj: [[c00, c10, c20], [c01, c11, c21], [c02, c12, c22]],
+            inv_det: 1.0 / det,
+        })
     }
-    let inv = 1.0 / det;
-    Some([
-        (c00 * b[0] + c10 * b[1] + c20 * b[2]) * inv,
-        (c01 * b[0] + c11 * b[1] + c21 * b[2]) * inv,
-        (c02 * b[0] + c12 * b[1] + c22 * b[2]) * inv,
-    ])
+
+    /// `a^-1 b`, as `adj(a) b` times `1 / det(a)`.
+    #[inline]
+    fn apply(&self, b: &[f64; 3]) -> [f64; 3] {
+        let r = |i: usize| {
+            let a = &self.adj[i];
+            (a[0] * b[0] + a[1] * b[1] + a[2] * b[2]) * self.inv_det
+        };
+        [r(0), r(1), r(2)]
+    }
 }
 
 fn max_abs<const N: usize>(v: &SVector<f64, N>) -> f64 {
@@ -2681,14 +2719,57 @@ mod tests {
     /// The division-free elimination and its kept factors against
     /// nalgebra's LU, on matrices that need row exchanges (a zero or tiny
     /// leading diagonal), badly scaled rows, and a singular one.
-    /// Sizes 1 to 8 but 3 (3 is solved in closed form) in rows padded to
-    /// [`ROW_WIDTH`], and 6 and 10 unpadded, as the general
-    /// trims allow.
+    /// The closed-form 3x3 inverse accepts and refuses as Hadamard's bound
+    /// says (`|det| >= 1e-14 |a_1| |a_2| |a_3|`), in the squared form and,
+    /// for entries whose products leave its range, with the norms; a
+    /// system it refuses for range alone is eliminated instead.
+    #[test]
+    fn closed_form_3x3_follows_hadamards_bound() {
+        // rows (1, 0, 0), (0, 1, 0), (1, 1, e): det = e, bound = sqrt(2 + e^2)
+        let near =
+            |e: f64, scale: f64| Matrix3::new(1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 1.0, 1.0, e) * scale;
+        for scale in [1.0, 1e-30, 1e30, 1e-90, 1e90] {
+            assert!(
+                Inverse3::of(&near(1e-13, scale)).is_some(),
+                "{scale}: 7e-14 of the bound"
+            );
+            assert!(
+                Inverse3::of(&near(1e-15, scale)).is_none(),
+                "{scale}: 7e-16 of the bound"
+            );
+        }
+        // the two regimes
+        let row2 = |s: f64| s * s * s * s * s * s * 2.0;
+        assert!(row2(1e30).is_normal() && row2(1e30) < 1e250);
+        assert!(row2(1e90) > 1e250);
+        // singular, at any scale: refused by both paths
+        let sing = Matrix3::new(1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 5.0, 7.0, 9.0);
+        let b = SVector::<f64, 3>::new(1.0, 2.0, 3.0);
+        for scale in [1.0, 1e200, 1e-200] {
+            assert!(
+                solve_keeping(&(sing * scale), &b, &mut Factors::<3, ROW_WIDTH>::new()).is_none()
+            );
+        }
+        // far out of range: the closed form refuses, the elimination solves
+        let a = Matrix3::new(2.0, 1.0, 0.0, 1.0, 3.0, 1.0, 0.0, 1.0, 4.0) * 1e200;
+        assert!(Inverse3::of(&a).is_none());
+        let mut keep = Factors::<3, ROW_WIDTH>::new();
+        let x = solve_keeping(&a, &b, &mut keep).unwrap();
+        assert!(!keep.closed3);
+        assert!((a * x - b).amax() < 1e-14);
+        let x2 = keep.solve(&(b * 2.0)).unwrap();
+        assert!((x2 - x * 2.0).amax() < 1e-14 * x.amax());
+    }
+
+    /// Sizes 1 to 8 in rows padded to [`ROW_WIDTH`] (3 in closed form,
+    /// [`Inverse3`], or eliminated where the closed form's products leave
+    /// the range), and 6 and 10 unpadded, as the general trims allow.
     #[test]
     fn elimination_matches_nalgebra_lu() {
         // in rows padded to ROW_WIDTH (the trims of up to 8 unknowns)
         check_elimination::<1, ROW_WIDTH>();
         check_elimination::<2, ROW_WIDTH>();
+        check_elimination::<3, ROW_WIDTH>();
         check_elimination::<4, ROW_WIDTH>();
         check_elimination::<5, ROW_WIDTH>();
         check_elimination::<6, ROW_WIDTH>();
