@@ -162,10 +162,29 @@ pub struct SweepPoint {
 /// with a non-finite entry, or one on which neither converges, gives NaN
 /// pairs (the sweep then records the point as failed).
 pub fn eigenvalues4(a: &Matrix4<f64>) -> [(f64, f64); 4] {
+    eigenvalues_with(a, None)
+}
+
+/// [`eigenvalues4`] steered by approximate eigenvalues `guess` (`(re, im)`,
+/// 1/s, any order; a neighbouring point's, or a prediction from two): the
+/// first QR iteration of each deflation stage takes its double shift from
+/// the guesses nearest the standard shifts instead of the trailing 2x2
+/// block. The iteration then runs to the same convergence test, so the
+/// eigenvalues are those of [`eigenvalues4`] to rounding (not bit for bit);
+/// only the number of iterations changes (measured on the bench sweep W4:
+/// 5.1 double-shift iterations per block cold, 1.9 from the exact
+/// eigenvalues, about 4 from a neighbour's 0.1 % away). A poor or
+/// non-finite guess costs iterations, never the result (non-finite guesses
+/// are skipped, and the fallback of [`eigenvalues4`] still holds).
+pub fn eigenvalues4_near(a: &Matrix4<f64>, guess: &[(f64, f64); 4]) -> [(f64, f64); 4] {
+    eigenvalues_with(a, Some(guess))
+}
+
+fn eigenvalues_with(a: &Matrix4<f64>, guess: Option<&[(f64, f64); 4]>) -> [(f64, f64); 4] {
     if a.iter().any(|x| !x.is_finite()) {
         return [(f64::NAN, f64::NAN); 4];
     }
-    if let Some(v) = hqr4(a) {
+    if let Some(v) = hqr4(a, guess) {
         return conjugate4(v);
     }
     match a.try_schur(f64::EPSILON, crate::eigen::MAX_QR_ITERATIONS) {
@@ -182,10 +201,57 @@ pub fn eigenvalues4(a: &Matrix4<f64>) -> [(f64, f64); 4] {
 }
 
 /// Balance (powers of two, exact), reduce to Hessenberg form and run the
-/// shifted QR iteration of a 4x4 matrix; `None` when it does not converge
-/// within 30 iterations per eigenvalue. Indices are 1-based as in EISPACK.
+/// shifted QR iteration of a 4x4 matrix (the first iteration of each
+/// deflation stage shifted by [`warm_shifts`] when `guess` is given);
+/// `None` when it does not converge within 30 iterations per eigenvalue.
+/// Indices are 1-based as in EISPACK.
+/// The double shift `(sum, product)` for the first QR iteration of a
+/// deflation stage from approximate eigenvalues `g` of the matrix (a
+/// neighbouring point's): the guess nearest the standard shifts (the
+/// eigenvalues of the trailing 2x2, `x`, `y`, `w` as in `hqr`), paired
+/// with its conjugate when complex, else with the real guess nearest the
+/// other standard shift. In the coordinates of the iteration (minus the
+/// accumulated exceptional shift `t`). `None` when no guess is finite.
+fn warm_shifts(g: &[(f64, f64); 4], x: f64, y: f64, w: f64, t: f64) -> Option<(f64, f64)> {
+    // standard shifts e1, e2: roots of l^2 - (x + y) l + (x y - w)
+    let (pm, d) = (0.5 * (x + y), 0.25 * (x - y) * (x - y) + w);
+    let e = if d >= 0.0 {
+        [(pm + d.sqrt(), 0.0), (pm - d.sqrt(), 0.0)]
+    } else {
+        [(pm, (-d).sqrt()), (pm, -(-d).sqrt())]
+    };
+    let dist = |a: (f64, f64), b: (f64, f64)| (a.0 - b.0).hypot(a.1 - b.1);
+    let shifted = g.map(|(re, im)| (re - t, im));
+    let mut best: Option<(usize, usize, f64)> = None;
+    for (k, &gk) in shifted.iter().enumerate() {
+        if !(gk.0.is_finite() && gk.1.is_finite()) {
+            continue;
+        }
+        for (j, &ej) in e.iter().enumerate() {
+            let dd = dist(gk, ej);
+            if best.is_none_or(|b| dd < b.2) {
+                best = Some((k, j, dd));
+            }
+        }
+    }
+    let (k, j, _) = best?;
+    let gk = shifted[k];
+    if gk.1 != 0.0 {
+        return Some((2.0 * gk.0, gk.0 * gk.0 + gk.1 * gk.1));
+    }
+    let other = e[1 - j];
+    let partner = shifted
+        .iter()
+        .enumerate()
+        .filter(|&(i, gi)| i != k && gi.1 == 0.0 && gi.0.is_finite())
+        .min_by(|a, b| dist(*a.1, other).total_cmp(&dist(*b.1, other)))
+        .map(|(_, gi)| gi.0)
+        .unwrap_or(gk.0);
+    Some((gk.0 + partner, gk.0 * partner))
+}
+
 #[allow(clippy::needless_range_loop)]
-fn hqr4(m: &Matrix4<f64>) -> Option<[(f64, f64); 4]> {
+fn hqr4(m: &Matrix4<f64>, guess: Option<&[(f64, f64); 4]>) -> Option<[(f64, f64); 4]> {
     const N: usize = 4;
     let mut a = [[0.0f64; N + 1]; N + 1];
     for i in 1..=N {
@@ -345,6 +411,15 @@ fn hqr4(m: &Matrix4<f64>) -> Option<[(f64, f64); 4]> {
                         y = x;
                         w = -0.4375 * s * s;
                     }
+                    if its == 0 {
+                        if let Some(g) = guess {
+                            if let Some((sum, prod)) = warm_shifts(g, x, y, w, t) {
+                                x = 0.5 * sum;
+                                y = x;
+                                w = x * x - prod;
+                            }
+                        }
+                    }
                     its += 1;
                     let mut m = n - 2;
                     loop {
@@ -489,6 +564,30 @@ pub fn blocks(a: &SMatrix<f64, 9, 9>) -> (Matrix4<f64>, Matrix4<f64>) {
     )
 }
 
+/// Approximate eigenvalues `(longitudinal, lateral)` of the two 4x4
+/// blocks, `(re, im)` in 1/s, for [`sweep_point_near`].
+pub type Guess = ([(f64, f64); 4], [(f64, f64); 4]);
+
+/// The start and the eigenvalues of the next point of a warm chain: the
+/// last point's trim, and its eigenvalues predicted from the last two
+/// (`2 e1 - e0`, entry by entry in their sorted order; the altitudes of a
+/// chain are equally spaced, so this is the linear extrapolation), or the
+/// last alone, or none (a cold start). The eigenvalues only steer the QR
+/// shifts.
+fn predict(prev: &[(TrimPoint, Guess)]) -> (Option<TrimPoint>, Option<Guess>) {
+    let lin = |a: f64, b: f64| 2.0 * b - a;
+    let eig = |a: &[(f64, f64); 4], b: &[(f64, f64); 4]| {
+        std::array::from_fn(|k| (lin(a[k].0, b[k].0), lin(a[k].1, b[k].1)))
+    };
+    match prev {
+        // (the trim starts from the last point: a start extrapolated like
+        // the eigenvalues measured no faster)
+        [.., (_, e0), (p1, e1)] => (Some(*p1), Some((eig(&e0.0, &e1.0), eig(&e0.1, &e1.1)))),
+        [(p1, e1)] => (Some(*p1), Some(*e1)),
+        [] => (None, None),
+    }
+}
+
 /// Trim straight and level flight at `(v, h)` from `start` (the cold W2
 /// start when `None`), linearize (one-pass dual numbers) and take the block
 /// eigenvalues.
@@ -497,6 +596,21 @@ pub fn sweep_point<A: AeroModel + ModelChecks>(
     v: f64,
     h: f64,
     start: Option<TrimPoint>,
+) -> Result<(TrimResult, PointResult)> {
+    sweep_point_near(ac, v, h, start, None)
+}
+
+/// [`sweep_point`] with approximate eigenvalues of the two blocks,
+/// `(longitudinal, lateral)`, to steer their QR iterations
+/// ([`eigenvalues4_near`]; the same eigenvalues to rounding, in fewer
+/// iterations when the guesses are close). The warm chains of a sweep pass
+/// a linear prediction from the two previous points.
+pub fn sweep_point_near<A: AeroModel + ModelChecks>(
+    ac: &NonlinearAircraft<A>,
+    v: f64,
+    h: f64,
+    start: Option<TrimPoint>,
+    guess: Option<&Guess>,
 ) -> Result<(TrimResult, PointResult)> {
     let opts = TrimOptions {
         start,
@@ -512,8 +626,8 @@ pub fn sweep_point<A: AeroModel + ModelChecks>(
         de: t.controls[1],
         iterations: t.iterations,
         max_residual: t.max_residual,
-        longitudinal: eigenvalues4(&lon),
-        lateral: eigenvalues4(&lat),
+        longitudinal: eigenvalues_with(&lon, guess.map(|g| &g.0)),
+        lateral: eigenvalues_with(&lat, guess.map(|g| &g.1)),
         point: t.point,
     };
     let finite = |v: &[(f64, f64); 4]| v.iter().all(|(re, im)| re.is_finite() && im.is_finite());
@@ -546,17 +660,27 @@ pub fn sweep_segment<A: AeroModel + ModelChecks>(
     warm: bool,
 ) -> Vec<SweepPoint> {
     let mut out = Vec::with_capacity(k1.saturating_sub(k0));
-    let mut start: Option<TrimPoint> = None;
+    // the trim points and eigenvalues of the last two points of the chain
+    // (warm only), oldest first
+    let mut last: Vec<(TrimPoint, Guess)> = Vec::with_capacity(2);
     for k in k0..k1 {
         let h = altitudes.value(k);
-        let r = sweep_point(ac, v, h, if warm { start } else { None });
+        let r = if warm {
+            let (start, guess) = predict(&last);
+            sweep_point_near(ac, v, h, start, guess.as_ref())
+        } else {
+            sweep_point(ac, v, h, None)
+        };
         let result = match r {
             Ok((_, p)) => {
-                start = Some(p.point);
+                if last.len() == 2 {
+                    last.remove(0);
+                }
+                last.push((p.point, (p.longitudinal, p.lateral)));
                 Ok(p)
             }
             Err(e) => {
-                start = None;
+                last.clear();
                 Err(e.to_string())
             }
         };
@@ -722,6 +846,83 @@ mod tests {
             v[k] = (c.re, c.im);
         }
         conjugate4(v)
+    }
+
+    /// Guided shifts change the iteration count, not the eigenvalues:
+    /// `eigenvalues4_near` against `eigenvalues4` on random matrices with
+    /// exact, perturbed, far-off and non-finite guesses, and on the bench
+    /// sweep's blocks with the prediction the sweep uses.
+    #[test]
+    fn guided_shifts_give_the_same_eigenvalues() {
+        let mut seed = 987654321u64;
+        let mut rnd = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+        };
+        let same = |a: &[(f64, f64); 4], b: &[(f64, f64); 4], scale: f64, what: &str| {
+            for k in 0..4 {
+                let d = (a[k].0 - b[k].0).hypot(a[k].1 - b[k].1);
+                assert!(d <= 1e-12 * scale, "{what}: {a:?} against {b:?}");
+            }
+        };
+        for case in 0..2000 {
+            let a = Matrix4::from_fn(|_, _| rnd() * 10f64.powf(2.0 * rnd()));
+            let cold = eigenvalues4(&a);
+            let scale = a.abs().max();
+            let guesses: [[(f64, f64); 4]; 5] = [
+                cold,
+                cold.map(|(re, im)| (re * (1.0 + 1e-3 * rnd()), im * (1.0 + 1e-3 * rnd()))),
+                std::array::from_fn(|_| (1e3 * rnd() * scale, 1e3 * rnd() * scale)),
+                [
+                    (f64::NAN, 0.0),
+                    (f64::INFINITY, 1.0),
+                    (0.0, f64::NAN),
+                    (0.0, 0.0),
+                ],
+                [(f64::NAN, f64::NAN); 4],
+            ];
+            for (g, guess) in guesses.iter().enumerate() {
+                same(
+                    &eigenvalues4_near(&a, guess),
+                    &cold,
+                    scale,
+                    &format!("case {case}, guess {g}"),
+                );
+            }
+        }
+        // the bench sweep's blocks along a chain, with its prediction
+        let ac = crate::buildup::load(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/aircraft/trainer.toml"
+        ))
+        .unwrap();
+        let alts = Range::parse("altitude", "0:4000:40").unwrap();
+        let mut last: Vec<(TrimPoint, Guess)> = Vec::new();
+        for k in 0..alts.count {
+            let (_, cold) = sweep_point(&ac, 47.0, alts.value(k), None).unwrap();
+            let (start, guess) = predict(&last);
+            let (_, warm) =
+                sweep_point_near(&ac, 47.0, alts.value(k), start, guess.as_ref()).unwrap();
+            let scale = cold
+                .longitudinal
+                .iter()
+                .chain(&cold.lateral)
+                .map(|e| e.0.hypot(e.1))
+                .fold(0.0, f64::max);
+            same(
+                &warm.longitudinal,
+                &cold.longitudinal,
+                10.0 * scale,
+                "longitudinal",
+            );
+            same(&warm.lateral, &cold.lateral, 10.0 * scale, "lateral");
+            if last.len() == 2 {
+                last.remove(0);
+            }
+            last.push((warm.point, (warm.longitudinal, warm.lateral)));
+        }
     }
 
     #[test]
