@@ -306,9 +306,9 @@ pub fn jacobian_of<const R: usize, const N: usize>(
 /// `DualSVec64<N>` and by [`Jet64<W>`] for any `W >= N` (the first `N`
 /// directions seeded, the others left zero: a jet padded to a whole SIMD
 /// vector of partials), so that a solver can pick the fastest for its size
-/// (measured on the trainer's trims: a `Jet64<4>` for 3 unknowns, a
-/// `Jet64<6>` for the 6 of the reduced turn, `DualSVec64`, which skips the
-/// derivative work of constants, for the others).
+/// (measured on the trainer's trims: a `Jet64<4>` for 3 unknowns without
+/// AVX-512VL, a `Jet64<6>` for the 6 of the reduced turn, `DualSVec64`,
+/// which skips the derivative work of constants, for the others).
 ///
 /// # Panics
 ///

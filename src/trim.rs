@@ -1616,9 +1616,8 @@ struct Solved<const N: usize> {
 
 /// Whether the Newton iteration for `n` unknowns uses [`Jet64`] rather
 /// than `DualSVec64`. Measured on the trainer: with 3 unknowns (the level
-/// trims) the jet halves the trim time, and padding it to a `Jet64<4>`
-/// (its partials one 256-bit vector) takes another 7 % off W2 on an AVX2
-/// machine (seventh session); with 6 (the reduced coordinated
+/// trims) the jet halves the trim time (padded or not: see
+/// [`PAD_3_UNKNOWNS`]); with 6 (the reduced coordinated
 /// turn) the turn takes 1.6 us with the jet against 2.7 us with
 /// `DualSVec64<6>` (2.4 us with a `DualSVec64<8>`, 2.1 us with a
 /// `Jet64<8>` and 2.06 us with a `Jet64<7>`, each seeded in its first six
@@ -1630,6 +1629,16 @@ const fn uses_jet(n: usize) -> bool {
     n <= 3 || n == 6
 }
 
+/// Whether the jet of 3 unknowns is padded to a `Jet64<4>` (its partials
+/// one 256-bit vector). Without AVX-512VL a 3-lane vector is split into a
+/// 2-lane and a scalar operation, and the padded jet took W2 from 1250 to
+/// 1140 ns (the AMD EPYC, Zen 3, of the seventh session); on the AVX-512
+/// machine of the earlier sessions the unpadded jet was the faster, 727
+/// against 807 ns (presumably because AVX-512VL masks a 3-lane operation
+/// into one). The crate is built for the host CPU (`.cargo/config.toml`),
+/// so the choice follows the machine it runs on.
+const PAD_3_UNKNOWNS: bool = !cfg!(target_feature = "avx512vl");
+
 /// Newton with backtracking, Levenberg-Marquardt as fallback, with the
 /// Jacobian from the faster dual type for `N` unknowns.
 fn newton<A: AeroModel, const N: usize>(
@@ -1640,8 +1649,7 @@ fn newton<A: AeroModel, const N: usize>(
     z0: SVector<f64, N>,
     opts: &TrimOptions,
 ) -> Result<Solved<N>> {
-    if N == 3 {
-        // padded to one 256-bit vector of partials (measured: W2 -7 %)
+    if N == 3 && PAD_3_UNKNOWNS {
         newton_with::<A, Jet64<4>, N, ROW_WIDTH>(ac, sc, setup, par, z0, opts)
     } else if uses_jet(N) {
         newton_with::<A, Jet64<N>, N, ROW_WIDTH>(ac, sc, setup, par, z0, opts)
