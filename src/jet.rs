@@ -14,7 +14,9 @@
 //! (`sin_cos`, `atan2`, `asin`, `sqrt`, `powf`, ...) uses exactly
 //! `num-dual`'s first-derivative formulas, and `Jet` is a
 //! [`crate::scalar::Scalar`] like any `num-dual` type: the physics stays
-//! written once. Tested equal to `DualSVec64` operation by operation and on
+//! written once. (The hot paths take `sin_cos`, `atan2` and `asin` through
+//! [`crate::scalar`], which computes the values with the `libm` crate and
+//! the same derivatives for every first-order scalar, jets included.) Tested equal to `DualSVec64` operation by operation and on
 //! whole linearizations (`tests/jet.rs`).
 //!
 //! As with every `num-dual` type, `%` (`Rem`) is not defined for dual

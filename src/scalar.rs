@@ -61,41 +61,54 @@ pub fn sin_cos<D: Scalar>(x: D) -> (D, D) {
     }
 }
 
-/// `atan2(y, x)` (rad, in `(-pi, pi]`), with the value from `libm` for
+/// `atan2(y, x)` (rad, in `[-pi, pi]`), with the value from `libm` for
 /// first-order scalars (see [`sin_cos`]) and the exact derivative `(x dy -
-/// y dx) / (x^2 + y^2)`; scalars with second derivatives take
-/// `y.atan2(x)`.
+/// y dx) / (x^2 + y^2)`. At `y = +-0`, `x > 0` it is `y / x` (value `+-0`
+/// with the sign of `y`, derivative `dy / x`). Where that derivative
+/// factor is not finite (`(x, y)` at or within about 1e-154 of the origin,
+/// or a non-finite argument), and for scalars with second derivatives, it
+/// is `y.atan2(x)` itself (`num-dual`'s, whose value stays finite there).
 #[inline(always)]
 pub fn atan2<D: Scalar>(y: D, x: D) -> D {
     if D::NDERIV <= 1 {
         let (yr, xr) = (y.re(), x.re());
-        let a = libm::atan2(yr, xr);
         if D::NDERIV == 0 {
-            return D::from(a);
+            return D::from(libm::atan2(yr, xr));
+        }
+        if yr == 0.0 && xr > 0.0 && xr.is_finite() {
+            return y * xr.recip();
         }
         let inv = (xr * xr + yr * yr).recip();
-        // `y - yr`, `x - xr`: value exactly 0, derivative that of y, x
-        (y - yr) * (xr * inv) - (x - xr) * (yr * inv) + a
-    } else {
-        y.atan2(x)
+        if inv.is_finite() && xr.is_finite() && yr.is_finite() {
+            let a = libm::atan2(yr, xr);
+            // `y - yr`, `x - xr`: value exactly 0, derivative that of y, x
+            return (y - yr) * (xr * inv) - (x - xr) * (yr * inv) + a;
+        }
     }
+    y.atan2(x)
 }
 
 /// `asin(x)` (rad), with the value from `libm` for first-order scalars (see
-/// [`sin_cos`]) and the exact derivative `dx / sqrt(1 - x^2)`; scalars with
-/// second derivatives take `x.asin()`.
+/// [`sin_cos`]) and the exact derivative `dx / sqrt(1 - x^2)`. At `x = +-0`
+/// it is `x` itself (the sign of the zero kept, derivative `dx`). Where
+/// the derivative is not finite (`|x| >= 1`, or not finite), and for
+/// scalars with second derivatives, it is `x.asin()` itself.
 #[inline(always)]
 pub fn asin<D: Scalar>(x: D) -> D {
     if D::NDERIV <= 1 {
         let r = x.re();
-        let a = libm::asin(r);
         if D::NDERIV == 0 {
-            return D::from(a);
+            return D::from(libm::asin(r));
         }
-        (x - r) * (1.0 - r * r).sqrt().recip() + a
-    } else {
-        x.asin()
+        if r == 0.0 {
+            return x;
+        }
+        let d = 1.0 - r * r;
+        if d > 0.0 {
+            return (x - r) * d.sqrt().recip() + libm::asin(r);
+        }
     }
+    x.asin()
 }
 
 /// Two functions of `x` to first order from their values `f = (f0, g0)`

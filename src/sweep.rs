@@ -170,8 +170,10 @@ pub fn eigenvalues4(a: &Matrix4<f64>) -> [(f64, f64); 4] {
 /// first QR iteration of each deflation stage takes its double shift from
 /// the guesses nearest the standard shifts instead of the trailing 2x2
 /// block. The iteration then runs to the same convergence test, so the
-/// eigenvalues are those of [`eigenvalues4`] to rounding (not bit for bit);
-/// only the number of iterations changes (measured on the bench sweep W4:
+/// eigenvalues are those of [`eigenvalues4`] to rounding, or for nearly
+/// multiple or defective eigenvalues to their conditioning (about
+/// `sqrt(eps) |A|` for a double one), not bit for bit; only the number of
+/// iterations changes (measured on the bench sweep W4:
 /// 5.1 double-shift iterations per block cold, 1.9 from the exact
 /// eigenvalues, about 4 from a neighbour's 0.1 % away). A poor or
 /// non-finite guess costs iterations, never the result (non-finite guesses
@@ -200,11 +202,6 @@ fn eigenvalues_with(a: &Matrix4<f64>, guess: Option<&[(f64, f64); 4]>) -> [(f64,
     }
 }
 
-/// Balance (powers of two, exact), reduce to Hessenberg form and run the
-/// shifted QR iteration of a 4x4 matrix (the first iteration of each
-/// deflation stage shifted by [`warm_shifts`] when `guess` is given);
-/// `None` when it does not converge within 30 iterations per eigenvalue.
-/// Indices are 1-based as in EISPACK.
 /// The double shift `(sum, product)` for the first QR iteration of a
 /// deflation stage from approximate eigenvalues `g` of the matrix (a
 /// neighbouring point's): the guess nearest the standard shifts (the
@@ -250,6 +247,11 @@ fn warm_shifts(g: &[(f64, f64); 4], x: f64, y: f64, w: f64, t: f64) -> Option<(f
     Some((gk.0 + partner, gk.0 * partner))
 }
 
+/// Balance (powers of two, exact), reduce to Hessenberg form and run the
+/// shifted QR iteration of a 4x4 matrix (the first iteration of each
+/// deflation stage shifted by [`warm_shifts`] when `guess` is given);
+/// `None` when it does not converge within 30 iterations per eigenvalue.
+/// Indices are 1-based as in EISPACK.
 #[allow(clippy::needless_range_loop)]
 fn hqr4(m: &Matrix4<f64>, guess: Option<&[(f64, f64); 4]>) -> Option<[(f64, f64); 4]> {
     const N: usize = 4;

@@ -1327,15 +1327,20 @@ fn solve_keeping<const N: usize, const W: usize>(
     keep: &mut Factors<N, W>,
 ) -> Option<SVector<f64, N>> {
     if N == 3 {
-        // closed form; a matrix it refuses (singular, or entries so large
-        // or small that its products leave the range) goes to the
-        // elimination below, which refuses a singular one too
+        // closed form; a nearly singular matrix is refused here, one whose
+        // products leave the range goes to the elimination below (whose
+        // pivot test is weaker than Hadamard's bound: it would accept
+        // matrices the closed form refuses as singular)
         keep.closed3 = false;
-        if let Some(inv) = Inverse3::of(&a.fixed_view::<3, 3>(0, 0).into_owned()) {
-            keep.a3 = inv;
-            keep.closed3 = true;
-            let x = inv.apply(&[b[0], b[1], b[2]]);
-            return Some(SVector::from_fn(|i, _| x[i]));
+        match Inverse3::of(&a.fixed_view::<3, 3>(0, 0).into_owned()) {
+            Ok(inv) => {
+                keep.a3 = inv;
+                keep.closed3 = true;
+                let x = inv.apply(&[b[0], b[1], b[2]]);
+                return Some(SVector::from_fn(|i, _| x[i]));
+            }
+            Err(Refused3::Singular) => return None,
+            Err(Refused3::OutOfRange) => {}
         }
     }
     // a NaN or an infinity refuses the system outright
@@ -1523,6 +1528,16 @@ fn pow2_recip(p: f64) -> f64 {
     f64::from_bits(2046u64.saturating_sub(e) << 52)
 }
 
+/// Why [`Inverse3::of`] refused a matrix.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Refused3 {
+    /// Nearly singular by Hadamard's bound: no solution is returned.
+    Singular,
+    /// The closed form's products leave the normal range (or an entry is
+    /// not finite): the elimination decides.
+    OutOfRange,
+}
+
 /// A 3x3 matrix inverted in closed form, `a^-1 = adj(a) / det(a)`: the
 /// adjugate (row `i` gives `x_i`) and `1 / det(a)`.
 #[derive(Clone, Copy)]
@@ -1534,14 +1549,17 @@ struct Inverse3 {
 impl Inverse3 {
     /// The closed-form inverse of `a` (the level trims have three unknowns:
     /// about a third of the time of the elimination, whose pivot searches
-    /// are one long dependency chain). `None` when `|det a|` is below
-    /// `1e-14` of the product of the row norms (Hadamard's bound, so the
-    /// test does not depend on the scaling of the rows), or not finite. The
-    /// bound is compared squared (`1e-28 prod |a_i|^2 < det^2`, no square
-    /// roots) while that product is a normal number well inside the range,
-    /// else with the norms themselves.
+    /// are one long dependency chain). Refused as [`Refused3::Singular`]
+    /// when `|det a|` is below `1e-14` of the product of the row norms
+    /// (Hadamard's bound, so the test does not depend on the scaling of the
+    /// rows), and as [`Refused3::OutOfRange`] when that bound or the
+    /// determinant is not a normal number (entries so large or small that
+    /// the products of three leave the range, a zero row, a non-finite
+    /// entry). The bound is compared squared (`1e-28 prod |a_i|^2 <
+    /// det^2`, no square roots) while that product is well inside the
+    /// range, else with the norms themselves.
     #[inline]
-    fn of(a: &Matrix3<f64>) -> Option<Self> {
+    fn of(a: &Matrix3<f64>) -> std::result::Result<Self, Refused3> {
         let m = |i: usize, j: usize| a[(i, j)];
         // cofactors
         let c00 = m(1, 1) * m(2, 2) - m(1, 2) * m(2, 1);
@@ -1557,15 +1575,19 @@ impl Inverse3 {
         let row2 = |i: usize| m(i, 0) * m(i, 0) + m(i, 1) * m(i, 1) + m(i, 2) * m(i, 2);
         let bound2 = row2(0) * row2(1) * row2(2);
         let regular = if bound2.is_normal() && bound2 > 1e-250 && bound2 < 1e250 {
+            // (then |det| <= sqrt(bound2): det^2 cannot overflow)
             below(1e-28 * bound2, det * det)
         } else {
             let bound = row2(0).sqrt() * row2(1).sqrt() * row2(2).sqrt();
-            bound.is_finite() && below(1e-14 * bound, det.abs())
+            if !(bound.is_normal() && det.is_finite() && (det == 0.0 || det.is_normal())) {
+                return Err(Refused3::OutOfRange);
+            }
+            below(1e-14 * bound, det.abs())
         };
-        if !(regular && det.is_finite()) {
-            return None;
+        if !regular {
+            return Err(Refused3::Singular);
         }
-        Some(Self {
+        Ok(Self {
             adj: [[c00, c10, c20], [c01, c11, c21], [c02, c12, c22]],
             inv_det: 1.0 / det,
         })
@@ -2724,13 +2746,12 @@ mod tests {
         }
     }
 
-    /// The division-free elimination and its kept factors against
-    /// nalgebra's LU, on matrices that need row exchanges (a zero or tiny
-    /// leading diagonal), badly scaled rows, and a singular one.
     /// The closed-form 3x3 inverse accepts and refuses as Hadamard's bound
     /// says (`|det| >= 1e-14 |a_1| |a_2| |a_3|`), in the squared form and,
     /// for entries whose products leave its range, with the norms; a
-    /// system it refuses for range alone is eliminated instead.
+    /// system it refuses for range alone is eliminated instead, one it
+    /// refuses as nearly singular is not (the elimination's pivot test would
+    /// pass it).
     #[test]
     fn closed_form_3x3_follows_hadamards_bound() {
         // rows (1, 0, 0), (0, 1, 0), (1, 1, e): det = e, bound = sqrt(2 + e^2)
@@ -2738,14 +2759,22 @@ mod tests {
             |e: f64, scale: f64| Matrix3::new(1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 1.0, 1.0, e) * scale;
         for scale in [1.0, 1e-30, 1e30, 1e-90, 1e90] {
             assert!(
-                Inverse3::of(&near(1e-13, scale)).is_some(),
+                Inverse3::of(&near(1e-13, scale)).is_ok(),
                 "{scale}: 7e-14 of the bound"
             );
-            assert!(
-                Inverse3::of(&near(1e-15, scale)).is_none(),
+            assert_eq!(
+                Inverse3::of(&near(1e-15, scale)).err(),
+                Some(Refused3::Singular),
                 "{scale}: 7e-16 of the bound"
             );
         }
+        // nearly singular by the bound (det / bound = 1e-16) though every
+        // pivot of the elimination (1, 1e-8, 1e-8) passes its test: refused
+        let graded = Matrix3::new(1.0, 0.0, 0.0, 1.0, 1e-8, 0.0, 1.0, 1e-8, 1e-8);
+        assert_eq!(Inverse3::of(&graded).err(), Some(Refused3::Singular));
+        let mut keep = Factors::<3, ROW_WIDTH>::new();
+        let rhs = SVector::<f64, 3>::new(1.0, 0.0, 1.0);
+        assert!(solve_keeping(&graded, &rhs, &mut keep).is_none());
         // the two regimes
         let row2 = |s: f64| s * s * s * s * s * s * 2.0;
         assert!(row2(1e30).is_normal() && row2(1e30) < 1e250);
@@ -2760,7 +2789,7 @@ mod tests {
         }
         // far out of range: the closed form refuses, the elimination solves
         let a = Matrix3::new(2.0, 1.0, 0.0, 1.0, 3.0, 1.0, 0.0, 1.0, 4.0) * 1e200;
-        assert!(Inverse3::of(&a).is_none());
+        assert_eq!(Inverse3::of(&a).err(), Some(Refused3::OutOfRange));
         let mut keep = Factors::<3, ROW_WIDTH>::new();
         let x = solve_keeping(&a, &b, &mut keep).unwrap();
         assert!(!keep.closed3);
@@ -2769,6 +2798,9 @@ mod tests {
         assert!((x2 - x * 2.0).amax() < 1e-14 * x.amax());
     }
 
+    /// The division-free elimination and its kept factors against
+    /// nalgebra's LU, on matrices that need row exchanges (a zero or tiny
+    /// leading diagonal), badly scaled rows, and a singular one.
     /// Sizes 1 to 8 in rows padded to [`ROW_WIDTH`] (3 in closed form,
     /// [`Inverse3`], or eliminated where the closed form's products leave
     /// the range), and 6 and 10 unpadded, as the general trims allow.

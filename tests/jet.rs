@@ -224,8 +224,9 @@ fn level_trim_with_jets_matches_the_published_values() {
 /// bit and within 1 ulp of the standard library's (glibc's); for the
 /// first-order jets and duals the values are the same and every partial
 /// equals `num-dual`'s own derivative (`x.sin_cos()`, `y.atan2(x)`,
-/// `x.asin()`) to 2 ulp; the signs of zeros are kept; second-order duals
-/// take `num-dual`'s path (`cos'' 0 = -1`).
+/// `x.asin()`) to 2 ulp; the signs of zeros are kept (bit for bit); where
+/// the derivative factor is not finite the value is `num-dual`'s (finite);
+/// second-order duals take `num-dual`'s path (`cos'' 0 = -1`).
 #[test]
 fn elementary_functions_match_num_dual() {
     use flightlin::scalar::{asin, atan2, sin_cos};
@@ -295,6 +296,43 @@ fn elementary_functions_match_num_dual() {
             close(p, q, "Dual64 sin_cos");
         }
     }
+    // signs of zeros, bit for bit, for f64, jets and duals
+    for z in [0.0f64, -0.0] {
+        let j = jet(z, [1.0, -2.5, 0.0]);
+        let d = dual(z, [1.0, -2.5, 0.0]);
+        let one = jet(0.4, [0.5, 3.0, 0.0]);
+        let oned = dual(0.4, [0.5, 3.0, 0.0]);
+        for (what, v) in [
+            ("asin f64", asin(z)),
+            ("atan2 f64", atan2(z, 0.4)),
+            ("sin f64", sin_cos(z).0),
+            ("asin jet", asin(j).re),
+            ("atan2 jet", atan2(j, one).re),
+            ("sin jet", sin_cos(j).0.re),
+            ("asin dual", asin(d).re),
+            ("atan2 dual", atan2(d, oned).re),
+            ("sin dual", sin_cos(d).0.re),
+        ] {
+            assert_eq!(v.to_bits(), z.to_bits(), "{what} at {z}");
+        }
+        // and the derivatives there: d asin = dx, d atan2(y, x) = dy / x
+        djet(&asin(j), &j.asin(), "jet asin at zero");
+        djet(&atan2(j, one), &j.atan2(one), "jet atan2 at zero");
+    }
+    // where the derivative factor is not finite the value stays num-dual's
+    // (finite): atan2 at the origin and of an infinity, asin at +-1
+    let o = jet(0.0, [1.0, 0.0, 0.0]);
+    assert_eq!(atan2(o, o).re, 0.0f64.atan2(0.0));
+    let inf = Jet64::<N>::from_re(f64::INFINITY);
+    let c1 = jet(1.0, [0.0, 1.0, 0.0]);
+    assert_eq!(atan2(inf, c1).re, std::f64::consts::FRAC_PI_2);
+    assert_eq!(asin(c1).re, std::f64::consts::FRAC_PI_2);
+    assert_eq!(asin(-c1).re, -std::f64::consts::FRAC_PI_2);
+    let tiny = jet(1e-170, [1.0, 0.0, 0.0]);
+    let tiny_x = jet(2e-170, [0.0, 1.0, 0.0]);
+    assert_eq!(atan2(tiny, tiny_x).re, tiny.re.atan2(tiny_x.re));
+    let dc = DualSVec64::<N>::from_re(1.0);
+    assert_eq!(asin(dc).re, std::f64::consts::FRAC_PI_2);
     // second order: cos(x) = 1 - x^2/2 + ..., so d2/dx2 cos at 0 is -1
     let h = Dual2_64::from(0.0).derivative();
     let (_, c) = sin_cos(h);
