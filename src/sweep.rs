@@ -850,19 +850,23 @@ mod tests {
         conjugate4(v)
     }
 
+    /// Reproducible numbers uniform in `[-1, 1)` (a 64-bit LCG from `seed`).
+    fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
+        move || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+        }
+    }
+
     /// Guided shifts change the iteration count, not the eigenvalues:
     /// `eigenvalues4_near` against `eigenvalues4` on random matrices with
     /// exact, perturbed, far-off and non-finite guesses, and on the bench
     /// sweep's blocks with the prediction the sweep uses.
     #[test]
     fn guided_shifts_give_the_same_eigenvalues() {
-        let mut seed = 987654321u64;
-        let mut rnd = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-        };
+        let mut rnd = uniform(987654321);
         let same = |a: &[(f64, f64); 4], b: &[(f64, f64); 4], scale: f64, what: &str| {
             for k in 0..4 {
                 let d = (a[k].0 - b[k].0).hypot(a[k].1 - b[k].1);
@@ -929,13 +933,7 @@ mod tests {
 
     #[test]
     fn hqr4_matches_nalgebra() {
-        let mut seed = 12345u64;
-        let mut rnd = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-        };
+        let mut rnd = uniform(12345);
         let mut worst: f64 = 0.0;
         for _ in 0..2000 {
             let a = Matrix4::from_fn(|_, _| rnd() * 10f64.powf(2.0 * rnd()));
