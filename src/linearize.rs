@@ -437,41 +437,38 @@ pub fn linearize_rigid_fast<A: AeroModel>(
     let jinv = j
         .try_inverse()
         .ok_or_else(|| sing("the inertia J is singular".into()))?;
-    // `M^-1 r` for one column `r`: x1 = F^-1 r1, x2 = J^-1 (r2 - G x1),
-    // x3 = S^-1 r3, each 3x3 product written out.
-    let mv = |a: &Matrix3<f64>, v: [f64; 3]| -> [f64; 3] {
-        [
-            a[(0, 0)] * v[0] + a[(0, 1)] * v[1] + a[(0, 2)] * v[2],
-            a[(1, 0)] * v[0] + a[(1, 1)] * v[1] + a[(1, 2)] * v[2],
-            a[(2, 0)] * v[0] + a[(2, 1)] * v[1] + a[(2, 2)] * v[2],
-        ]
-    };
-    let solve_col = |col: usize, sign: f64| -> [f64; N_STATES] {
-        let r = |i: usize| sign * d[i][col];
-        let x1 = mv(&finv, [r(0), r(1), r(2)]);
-        let gx = mv(&g, x1);
-        let x2 = mv(&jinv, [r(3) - gx[0], r(4) - gx[1], r(5) - gx[2]]);
-        let x3 = mv(&sinv, [r(6), r(7), r(8)]);
-        [
-            x1[0], x1[1], x1[2], x2[0], x2[1], x2[2], x3[0], x3[1], x3[2],
-        ]
-    };
-    // A = -M^-1 K (the x seeds, 3..12) and B = M^-1 U with U = -dF/du (the
-    // u seeds, 12..16): both are -M^-1 times the seeded columns
-    // (filled in a loop: `array::from_fn` built it aside and copied it)
-    let mut cols = [[0.0f64; N_STATES]; N_STATES + 4];
-    for (c, col) in cols.iter_mut().enumerate() {
-        *col = solve_col(3 + c, -1.0);
-    }
-    // a non-finite entry of M, K or U propagates into A or B; `cols` holds
-    // A then B column by column, as their storage (checked before the
-    // result is built, so that it is built in place)
-    let (ca, cb) = cols.split_at(N_STATES);
-    if !all_finite(ca.as_flattened()) {
-        return Err(non_finite("A", ca.as_flattened(), N_STATES));
-    }
-    if !all_finite(cb.as_flattened()) {
-        return Err(non_finite("B", cb.as_flattened(), N_STATES));
+    // `Y = -M^-1 D` for all sixteen seeded columns `D` at once, by block
+    // rows: `Y1 = F^-1 R1`, `Y2 = J^-1 (R2 - G Y1)`, `Y3 = S^-1 R3` with
+    // `R = -D`. Each block row is three 16-wide rows combined, the same
+    // products and sums in the same order as a column at a time, so that
+    // the compiler vectorizes along the columns. Columns 3..12 of `Y` are
+    // `A = -M^-1 K` (the x seeds) and 12..16 are `B = M^-1 U` with `U =
+    // -dF/du` (the u seeds); columns 0..3 (the v' seeds) are not used.
+    // (Negating `D` first measured faster than folding the signs into the
+    // 3x3 factors, 470 against 515 ns for W1, though both give the same
+    // bits.)
+    let neg: [[f64; FAST_DIRS]; N_STATES] = std::array::from_fn(|i| d[i].map(|v| -v));
+    let y1 = mat3_rows(&finv, [&neg[0], &neg[1], &neg[2]]);
+    let gy = mat3_rows(&g, [&y1[0], &y1[1], &y1[2]]);
+    let r2: [[f64; FAST_DIRS]; 3] =
+        std::array::from_fn(|k| std::array::from_fn(|c| neg[3 + k][c] - gy[k][c]));
+    let y2 = mat3_rows(&jinv, [&r2[0], &r2[1], &r2[2]]);
+    let y3 = mat3_rows(&sinv, [&neg[6], &neg[7], &neg[8]]);
+    let y = [
+        y1[0], y1[1], y1[2], y2[0], y2[1], y2[2], y3[0], y3[1], y3[2],
+    ];
+    // a non-finite entry of M, K or U propagates into A or B (checked on
+    // all of `Y` at once, then, only if that fails, on A and B themselves,
+    // so that the error names the matrix and entry)
+    let a = SMatrix::<f64, N_STATES, N_STATES>::from_fn(|r, c| y[r][3 + c]);
+    let b = SMatrix::<f64, N_STATES, 4>::from_fn(|r, c| y[r][12 + c]);
+    if !all_finite(y.as_flattened()) {
+        if !all_finite(a.as_slice()) {
+            return Err(non_finite("A", a.as_slice(), N_STATES));
+        }
+        if !all_finite(b.as_slice()) {
+            return Err(non_finite("B", b.as_slice(), N_STATES));
+        }
     }
     Ok(Linearization {
         states: crate::equations::state::NAMES,
@@ -479,8 +476,19 @@ pub fn linearize_rigid_fast<A: AeroModel>(
         m,
         k: SMatrix::from_fn(|r, c| d[r][3 + c]),
         u: SMatrix::from_fn(|r, c| -d[r][12 + c]),
-        a: SMatrix::from_fn(|r, c| cols[c][r]),
-        b: SMatrix::from_fn(|r, c| cols[N_STATES + c][r]),
+        a,
+        b,
+    })
+}
+
+/// Three rows `out[k] = a[k][0] src[0] + a[k][1] src[1] + a[k][2] src[2]`
+/// (a 3x3 matrix times three 16-wide rows, the sums left to right): one
+/// block row of the block solve in [`linearize_rigid_fast`].
+#[inline(always)]
+fn mat3_rows(a: &Matrix3<f64>, src: [&[f64; FAST_DIRS]; 3]) -> [[f64; FAST_DIRS]; 3] {
+    std::array::from_fn(|k| {
+        let (a0, a1, a2) = (a[(k, 0)], a[(k, 1)], a[(k, 2)]);
+        std::array::from_fn(|c| a0 * src[0][c] + a1 * src[1][c] + a2 * src[2][c])
     })
 }
 
