@@ -8,6 +8,10 @@
 //! which keeps the compiler from holding the derivative in vector
 //! registers. A `Jet` is the same number without the `Option`: a constant
 //! carries an explicit zero vector.
+//! Where an elementary function's slope is infinite (`sqrt` at 0, say),
+//! the chain rule keeps a zero partial zero (not `0 * inf = NaN`), so a
+//! constant has zero derivatives there as a `num-dual` constant has none
+//! (`tests/jet_constants.rs`).
 //!
 //! The type is built with `num-dual`'s own exported macros
 //! (`impl_first_derivatives!`, `impl_dual!`), so every elementary function
@@ -218,9 +222,26 @@ where
     }
 
     /// First-order chain rule `f(x)`: value `f0`, derivative `f1 eps`.
+    /// Where the slope `f1` is not finite (`sqrt`, `cbrt`, `powf` at 0,
+    /// `asin` at 1, ...), a zero partial stays zero instead of becoming
+    /// `0 * inf = NaN`: `x` does not depend on that direction, so neither
+    /// does `f(x)`. A constant thus keeps zero derivatives, as `num-dual`'s
+    /// types keep a constant's derivative absent (a level trim of a model
+    /// with `sqrt(p^2 + r^2)` at zero rates has a finite Jacobian); the
+    /// seeded directions get the infinite slope.
     #[inline]
     fn chain_rule(&self, f0: T, f1: T) -> Self {
-        Self::new(f0, &self.eps * f1)
+        if num_traits::Float::is_finite(f1.re()) {
+            Self::new(f0, &self.eps * f1)
+        } else {
+            let mut eps = self.eps.clone();
+            for e in eps.0.iter_mut() {
+                if !e.is_zero() {
+                    *e = e.clone() * f1.clone();
+                }
+            }
+            Self::new(f0, eps)
+        }
     }
 }
 
