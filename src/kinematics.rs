@@ -87,8 +87,10 @@ pub fn s321_of<D: Scalar>(t: &EulerTrig<D>) -> Matrix3<D> {
 
 /// Check that the Euler kinematics can be inverted at pitch angle `theta`
 /// (rad): `|cos theta| >= 1e-8`, else [`Error::EulerSingularity`].
+/// (`cos` from [`sin_cos`], as in the residual: glibc's
+/// took 2 % of a level trim, which checks twice.)
 pub fn check_theta(theta: f64) -> Result<()> {
-    check_theta_cos(theta, theta.cos())
+    check_theta_cos(theta, sin_cos(theta).1)
 }
 
 /// [`check_theta`] with `cos(theta)` supplied.
