@@ -8,10 +8,11 @@
 //! which keeps the compiler from holding the derivative in vector
 //! registers. A `Jet` is the same number without the `Option`: a constant
 //! carries an explicit zero vector.
-//! Where an elementary function's slope is infinite (`sqrt` at 0, say),
+//! Where an elementary function's slope is not finite (`sqrt` at 0, say),
 //! the chain rule keeps a zero partial zero (not `0 * inf = NaN`), so a
 //! constant has zero derivatives there as a `num-dual` constant has none
-//! (`tests/jet_constants.rs`).
+//! (`tests/jet_constants.rs`; see `Jet::chain_rule` for the one case where
+//! this differs from `DualSVec64`).
 //!
 //! The type is built with `num-dual`'s own exported macros
 //! (`impl_first_derivatives!`, `impl_dual!`), so every elementary function
@@ -224,11 +225,18 @@ where
     /// First-order chain rule `f(x)`: value `f0`, derivative `f1 eps`.
     /// Where the slope `f1` is not finite (`sqrt`, `cbrt`, `powf` at 0,
     /// `asin` at 1, ...), a zero partial stays zero instead of becoming
-    /// `0 * inf = NaN`: `x` does not depend on that direction, so neither
-    /// does `f(x)`. A constant thus keeps zero derivatives, as `num-dual`'s
-    /// types keep a constant's derivative absent (a level trim of a model
-    /// with `sqrt(p^2 + r^2)` at zero rates has a finite Jacobian); the
-    /// seeded directions get the infinite slope.
+    /// `0 * inf = NaN` or `0 * NaN`: a zero partial is taken as no
+    /// dependence on that direction. That is exact for a constant, which
+    /// so keeps zero derivatives as `num-dual`'s types keep a constant's
+    /// derivative absent (a level trim of a model with `sqrt(p^2 + r^2)` at
+    /// zero rates has a finite Jacobian); the partials that are not zero
+    /// get the non-finite slope. At a stationary point of an argument that
+    /// does depend on the direction (`cbrt(x^3)` at `x = 0`, whose
+    /// derivative is 1) it gives 0 where `DualSVec64` gives NaN. Jets are
+    /// only the scalar of the trims' Newton iterations (3 and 6 unknowns),
+    /// where the Jacobian steers the steps and a solution is accepted on
+    /// its residual alone; every reported derivative (linearizations, trim
+    /// Jacobians, tangents) comes from `num-dual`'s types.
     #[inline]
     fn chain_rule(&self, f0: T, f1: T) -> Self {
         if num_traits::Float::is_finite(f1.re()) {

@@ -87,9 +87,9 @@ pub fn s321_of<D: Scalar>(t: &EulerTrig<D>) -> Matrix3<D> {
 
 /// Check that the Euler kinematics can be inverted at pitch angle `theta`
 /// (rad): `|cos theta| >= 1e-8`, else [`Error::EulerSingularity`].
-/// (`cos` from [`sin_cos`], as in the residual: glibc's
-/// took 2 % of a level trim, which checks twice.)
 pub fn check_theta(theta: f64) -> Result<()> {
+    // the cosine of the residual's `EulerTrig` (libm; glibc's `cos`, which
+    // saves and restores the rounding mode, was 2 % of a level trim)
     check_theta_cos(theta, sin_cos(theta).1)
 }
 

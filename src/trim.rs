@@ -2093,9 +2093,10 @@ pub fn trim<A: AeroModel + ModelChecks>(
 ///
 /// The turn rate of a load-factor turn, `sqrt(n^2 - 1) g / (V cos(gamma))`,
 /// is computed here once in `f64` (the same expression as
-/// [`Rule::TurnFromLoadFactor`], so the same value): at `n = 1` the
-/// jets' `sqrt` of the constant 0 would give NaN derivatives (`0 * inf`)
-/// where `DualSVec64` keeps a constant's derivative absent.
+/// [`Rule::TurnFromLoadFactor`], so the same value; once instead of at
+/// every evaluation). At `n = 1` the jets' `sqrt` of the constant 0 gave
+/// NaN derivatives (`0 * inf`) until the jets' chain rule kept a
+/// constant's zero partials zero.
 fn reduced_turn(s: &Setup<8>, par: &Params<f64>, g: f64) -> Option<(Setup<6>, Params<f64>)> {
     use TrimVariable as T;
     let full_turn = s.free

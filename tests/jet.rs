@@ -4,7 +4,8 @@
 //! whole residual Jacobians of random aircraft states. The two types use
 //! the same first-derivative formulas, so values and derivatives must agree
 //! exactly (up to the sign of a zero, which `==` ignores), except where an
-//! absent derivative (`None`) meets an infinite factor.
+//! absent derivative (`None`), or a present zero partial, meets a
+//! non-finite slope (the jet keeps a zero partial zero there).
 
 mod common;
 

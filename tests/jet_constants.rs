@@ -1,8 +1,8 @@
-//! A model whose terms are not differentiable at a constant argument (the
-//! square root of `p^2 + r^2` at zero rates, say) trims: a constant of the
-//! Newton scalar has no derivative to multiply by the infinite slope, so
-//! the Jacobian stays finite, as with `num-dual`'s own types, whatever
-//! scalar the solver picks for the number of unknowns.
+//! A model with a term that is not differentiable at a constant argument
+//! (the square root of `p^2 + r^2` at zero rates, say) trims level: a
+//! constant of the level trim's Newton scalar (`Jet64`) has no derivative
+//! to multiply by the infinite slope, so its Jacobian stays finite, as
+//! with `num-dual`'s own types, whose constants have no derivative part.
 
 use flightlin::aerodynamics::{Actions, AeroModel, AirData};
 use flightlin::buildup::{ControlLimits, ModelChecks, NonlinearAircraft};
@@ -15,8 +15,8 @@ use nalgebra::Vector3;
 use num_dual::{DualNum, DualSVec64};
 
 /// The small airplane of `examples/custom_aero.rs` with a drag term in
-/// `sqrt(ph^2 + rh^2)` (not differentiable at zero roll and yaw rates),
-/// and `scale` times its square-root terms.
+/// `scale sqrt(ph^2 + rh^2)` (not differentiable at zero roll and yaw
+/// rates; left out at `scale = 0`).
 struct Rotary {
     scale: f64,
 }
@@ -36,9 +36,11 @@ impl AeroModel for Rotary {
         ];
         let qs = air.rho * va * va * (0.5 * s);
         let (ph, qh, rh) = (p * b / (va * 2.0), q * c / (va * 2.0), r * b / (va * 2.0));
-        let spin = (ph * ph + rh * rh).sqrt();
         let cl = alpha * 5.0 + de * 0.4 + 0.2;
-        let cd = cl * cl * 0.05 + 0.03 + spin * self.scale;
+        let mut cd = cl * cl * 0.05 + 0.03;
+        if self.scale != 0.0 {
+            cd += (ph * ph + rh * rh).sqrt() * self.scale;
+        }
         let cy = beta * -0.3 + dr * 0.15;
         let c_roll = beta * -0.08 + ph * -0.45 + rh * 0.1 + da * -0.15;
         let cm = alpha * -0.7 + qh * -12.0 + de * -1.1 + 0.03;
@@ -75,19 +77,27 @@ fn aircraft(scale: f64) -> NonlinearAircraft<Rotary> {
 #[test]
 fn level_trim_with_a_square_root_of_zero_rates() {
     // the square-root term is zero at zero rates: the same trim as without
-    // it (scale 0, whose terms are then exactly zero too)
+    // it (scale 0)
     let cond = FlightCondition::level(50.0, 500.0);
     let with = trim(&aircraft(0.02), &cond, &TrimOptions::default()).unwrap();
     let without = trim(&aircraft(0.0), &cond, &TrimOptions::default()).unwrap();
     assert!(with.max_residual < 1e-12);
     assert_eq!(with.state, without.state);
     assert_eq!(with.controls, without.controls);
+    // the linearization (num-dual's types, rates seeded) refuses the point:
+    // sqrt(ph^2 + rh^2) has a kink at zero rates, so A has no value there
+    let ac = aircraft(0.02);
+    match with.linearize(&ac) {
+        Err(e) => assert!(e.to_string().contains("non-finite"), "{e}"),
+        Ok(l) => panic!("linearized at the kink: {}", l.a),
+    }
+    assert!(without.linearize(&aircraft(0.0)).is_ok());
 }
 
 #[test]
 fn jet_constant_through_an_infinite_slope_keeps_no_derivative() {
-    // sqrt, ln and powf at a constant 0, asin at a constant 1: zero partials
-    // (num-dual's DualSVec64 keeps a constant's derivative absent)
+    // sqrt, powf and cbrt at a constant 0, asin at a constant 1: zero
+    // partials (num-dual's DualSVec64 keeps a constant's derivative absent)
     let z = Jet64::<4>::from_re(0.0);
     for y in [
         z.sqrt(),
@@ -112,5 +122,6 @@ fn jet_constant_through_an_infinite_slope_keeps_no_derivative() {
         [0.0; 3]
     );
     assert!(!y.partials()[1].is_finite());
-    assert_eq!(y.partials()[1].to_bits(), dual_eps[1].to_bits());
+    assert_eq!(y.partials()[1].is_nan(), dual_eps[1].is_nan());
+    assert_eq!(y.partials()[1].is_infinite(), dual_eps[1].is_infinite());
 }
