@@ -3,10 +3,10 @@
 //! same figures as one JSON object.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use flightlin::buildup::load;
-use flightlin::linearize::linearize_rigid_fast;
-use flightlin::sweep::{sweep, Range};
-use flightlin::trim::{trim, FlightCondition, TrimOptions, TrimPoint};
+use flightlin::analysis::linearize::linearize_rigid_fast;
+use flightlin::analysis::sweep::{sweep, Range};
+use flightlin::analysis::trim::{trim, FlightCondition, TrimOptions, TrimPoint};
+use flightlin::io::aircraft_file::buildup::load;
 use std::hint::black_box;
 
 fn workloads(c: &mut Criterion) {

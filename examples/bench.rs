@@ -19,11 +19,11 @@
 //! profiler), `--profile W2 --calls N` exactly N times (for instruction
 //! counts).
 
-use flightlin::buildup::load;
-use flightlin::equations::residual;
-use flightlin::linearize::{linearize_rigid_fast, reference_xdot, state_space_explicit};
-use flightlin::sweep::{sweep, Range};
-use flightlin::trim::{trim, FlightCondition, TrimOptions, TrimPoint};
+use flightlin::analysis::linearize::{linearize_rigid_fast, reference_xdot, state_space_explicit};
+use flightlin::analysis::sweep::{sweep, Range};
+use flightlin::analysis::trim::{trim, FlightCondition, TrimOptions, TrimPoint};
+use flightlin::io::aircraft_file::buildup::load;
+use flightlin::model::equations::residual;
 use std::hint::black_box;
 use std::time::Instant;
 

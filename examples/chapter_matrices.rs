@@ -20,9 +20,9 @@
 //!
 //! Run with `cargo run --example chapter_matrices`.
 
-use flightlin::aircraft_file;
-use flightlin::chapter::ERRATA;
-use flightlin::report::{linearize_report, Difference, NamedSystem};
+use flightlin::analysis::chapter::ERRATA;
+use flightlin::io::aircraft_file;
+use flightlin::io::report::{linearize_report, Difference, NamedSystem};
 
 /// A number in at most 8 characters, 3 significant digits.
 fn num(x: f64) -> String {

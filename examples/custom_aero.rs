@@ -8,12 +8,12 @@
 //!
 //! Run with `cargo run --example custom_aero`.
 
-use flightlin::aerodynamics::{Actions, AeroModel, AirData};
-use flightlin::buildup::{ControlLimits, ModelChecks, NonlinearAircraft};
-use flightlin::rigid_body::MassProperties;
-use flightlin::scalar::Scalar;
-use flightlin::stability_derivatives::Geometry;
-use flightlin::trim::{trim, FlightCondition, TrimOptions};
+use flightlin::aero::buildup::{ControlLimits, ModelChecks, NonlinearAircraft};
+use flightlin::aero::stability_derivatives::Geometry;
+use flightlin::analysis::trim::{trim, FlightCondition, TrimOptions};
+use flightlin::model::aerodynamics::{Actions, AeroModel, AirData};
+use flightlin::model::rigid_body::MassProperties;
+use flightlin::model::scalar::Scalar;
 use nalgebra::Vector3;
 
 /// Wing area S (m^2), span b and chord c (m), maximum thrust (N).

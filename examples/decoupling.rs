@@ -26,10 +26,10 @@
 //!
 //! Run with `cargo run --release --example decoupling`.
 
-use flightlin::aircraft_file;
-use flightlin::chapter::{coupling_entries, decouples, max_coupling, ChapterScaling};
-use flightlin::linearize::linearize_aircraft;
-use flightlin::stability_derivatives::DerivativeAircraft;
+use flightlin::aero::stability_derivatives::DerivativeAircraft;
+use flightlin::analysis::chapter::{coupling_entries, decouples, max_coupling, ChapterScaling};
+use flightlin::analysis::linearize::linearize_aircraft;
+use flightlin::io::aircraft_file;
 use nalgebra::SVector;
 use std::error::Error;
 
@@ -66,13 +66,13 @@ fn show(title: &str, ac: &DerivativeAircraft) -> Result<(), Box<dyn Error>> {
     println!("decouples: {}", if yes { "yes" } else { "no" });
     let mut nonzero: Vec<_> = coupling_entries(&lin, &s)
         .into_iter()
-        .filter(|e| e.value.abs() >= flightlin::chapter::DECOUPLING_TOLERANCE)
+        .filter(|e| e.value.abs() >= flightlin::analysis::chapter::DECOUPLING_TOLERANCE)
         .collect();
     nonzero.sort_by(|a, b| b.value.abs().total_cmp(&a.value.abs()));
     if nonzero.is_empty() {
         println!(
             "  no coupling entry (all below {:e})",
-            flightlin::chapter::DECOUPLING_TOLERANCE
+            flightlin::analysis::chapter::DECOUPLING_TOLERANCE
         );
     }
     for e in &nonzero {

@@ -30,12 +30,12 @@
 //!
 //! Run with `cargo run --release --example general_pole`.
 
-use flightlin::aerodynamics::{AeroModel, AirData};
-use flightlin::aircraft_file;
-use flightlin::equations::{residual, state};
-use flightlin::gravity::gravity_body;
-use flightlin::linearize::{invert_checked, jacobians};
-use flightlin::rigid_body::{cross, PoleMass};
+use flightlin::analysis::linearize::{invert_checked, jacobians};
+use flightlin::io::aircraft_file;
+use flightlin::model::aerodynamics::{AeroModel, AirData};
+use flightlin::model::equations::{residual, state};
+use flightlin::model::gravity::gravity_body;
+use flightlin::model::rigid_body::{cross, PoleMass};
 use nalgebra::{SVector, Vector3, Vector6};
 use std::error::Error;
 

@@ -42,11 +42,11 @@
 //!
 //! Run with `cargo run --release --example inertia_coupling`.
 
-use flightlin::aircraft_file;
-use flightlin::equations::{row, state};
-use flightlin::linearize::linearize_aircraft;
-use flightlin::rigid_body::rotational_inertia;
-use flightlin::stability_derivatives::{arg, coef, DerivativeAircraft};
+use flightlin::aero::stability_derivatives::{arg, coef, DerivativeAircraft};
+use flightlin::analysis::linearize::linearize_aircraft;
+use flightlin::io::aircraft_file;
+use flightlin::model::equations::{row, state};
+use flightlin::model::rigid_body::rotational_inertia;
 use nalgebra::{SVector, Vector3};
 use std::error::Error;
 

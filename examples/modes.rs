@@ -20,19 +20,21 @@
 //! phugoid and the 2x2 short period land within a few per cent; the 2
 //! degree-of-freedom Dutch roll is coarser than the 3 degree-of-freedom one.
 
-use flightlin::aircraft_file;
-use flightlin::chapter::{project_lateral, project_longitudinal, ChapterScaling};
-use flightlin::linearize::{linearize_aircraft, Linearization};
-use flightlin::modes::{
+use flightlin::aero::stability_derivatives::DerivativeAircraft;
+use flightlin::analysis::chapter::{project_lateral, project_longitudinal, ChapterScaling};
+use flightlin::analysis::linearize::{linearize_aircraft, Linearization};
+use flightlin::analysis::modes::{
     lateral_approximations, lateral_modes, longitudinal_approximations, longitudinal_modes,
     Approximation, Mode,
 };
-use flightlin::plot::{
+use flightlin::analysis::response::{
+    compare_derivative_aircraft, Control, InputSignal, SimulationOptions,
+};
+use flightlin::io::aircraft_file;
+use flightlin::io::plot::{
     plot_mode_shape, plot_pole_map, plot_response, plot_sweep, SweepPoint, LATERAL_STATES,
     LONGITUDINAL_STATES,
 };
-use flightlin::response::{compare_derivative_aircraft, Control, InputSignal, SimulationOptions};
-use flightlin::stability_derivatives::DerivativeAircraft;
 use nalgebra::SVector;
 use std::error::Error;
 use std::path::{Path, PathBuf};

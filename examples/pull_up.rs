@@ -26,15 +26,15 @@
 //!
 //! Run with `cargo run --release --example pull_up`.
 
-use flightlin::aircraft_file;
-use flightlin::chapter::{
+use flightlin::aero::stability_derivatives::DerivativeAircraft;
+use flightlin::analysis::chapter::{
     printed_lateral, printed_longitudinal, project_lateral, project_longitudinal, ChapterScaling,
     Form, ERRATA, LAT_STATES, LON_STATES,
 };
-use flightlin::equations::state;
-use flightlin::linearize::{linearize_aircraft, reference_xdot, Linearization};
-use flightlin::report::errata_for;
-use flightlin::stability_derivatives::DerivativeAircraft;
+use flightlin::analysis::linearize::{linearize_aircraft, reference_xdot, Linearization};
+use flightlin::io::aircraft_file;
+use flightlin::io::report::errata_for;
+use flightlin::model::equations::state;
 use nalgebra::SVector;
 use std::error::Error;
 

@@ -28,7 +28,7 @@
 //!
 //! Run with `cargo run --release --example verify_hand`.
 
-use flightlin::verify::{parse_hand, verify};
+use flightlin::io::verify::{parse_hand, verify};
 use std::error::Error;
 
 /// An exact hand derivation of the longitudinal form (2.101).

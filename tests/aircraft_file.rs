@@ -5,10 +5,10 @@
 //! unit conversions computed here by hand, or the file format itself; none
 //! is printed by the code under test.
 
-use flightlin::aircraft_file::{self, FileFormat};
-use flightlin::equations::{row, state};
-use flightlin::linearize::linearize_aircraft;
-use flightlin::stability_derivatives::{DerivativeAircraft, DerivativeTable};
+use flightlin::aero::stability_derivatives::{DerivativeAircraft, DerivativeTable};
+use flightlin::analysis::linearize::linearize_aircraft;
+use flightlin::io::aircraft_file::{self, FileFormat};
+use flightlin::model::equations::{row, state};
 use flightlin::Error;
 use nalgebra::SVector;
 

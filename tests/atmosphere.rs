@@ -1,8 +1,8 @@
-//! The ISA model of `flightlin::atmosphere` against published values, its
+//! The ISA model of `flightlin::model::atmosphere` against published values, its
 //! continuity at the tropopause, and its dual-number derivative against
 //! finite differences (one-sided at 11 km).
 
-use flightlin::atmosphere::*;
+use flightlin::model::atmosphere::*;
 use flightlin::Error;
 use num_dual::Dual64;
 use proptest::prelude::*;

@@ -10,15 +10,15 @@
 //!   message carries the same words.
 //!
 //! Three kinds of file: derivative aircraft (`aircraft/navion.toml`,
-//! `.json`, `flightlin::aircraft_file`), nonlinear build-up aircraft
-//! (`aircraft/trainer.toml`, `flightlin::buildup`) and hand-matrix files
-//! (`hand/*.toml`, `flightlin::verify`); then bad command-line values.
+//! `.json`, `flightlin::io::aircraft_file`), nonlinear build-up aircraft
+//! (`aircraft/trainer.toml`, `flightlin::aero::buildup`) and hand-matrix files
+//! (`hand/*.toml`, `flightlin::io::verify`); then bad command-line values.
 //! The expected line of a key is found in the test's own text (the line
 //! of the text the case wrote), not by the code under test.
 
-use flightlin::aircraft_file::{self, FileFormat};
-use flightlin::buildup;
-use flightlin::verify;
+use flightlin::io::aircraft_file::buildup;
+use flightlin::io::aircraft_file::{self, FileFormat};
+use flightlin::io::verify;
 use flightlin::Error;
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -1058,11 +1058,11 @@ fn manifest(rel: &str) -> String {
 }
 
 fn level(v: f64, h: f64) -> flightlin::Result<()> {
-    flightlin::trim::FlightCondition::level(v, h).validate()
+    flightlin::analysis::trim::FlightCondition::level(v, h).validate()
 }
 
 fn arg_cases() -> Vec<ArgCase> {
-    use flightlin::sweep::Range;
+    use flightlin::analysis::sweep::Range;
     vec![
         ArgCase {
             name: "negative_speed",
@@ -1119,7 +1119,7 @@ fn arg_cases() -> Vec<ArgCase> {
             ],
             words: &["--altitude", "-100"],
             lib: Some((
-                || flightlin::atmosphere::check_altitude(-100.0),
+                || flightlin::model::atmosphere::check_altitude(-100.0),
                 "OutOfRange",
             )),
         },
@@ -1137,7 +1137,7 @@ fn arg_cases() -> Vec<ArgCase> {
             ],
             words: &["--altitude", "30000", "atmosphere table"],
             lib: Some((
-                || flightlin::atmosphere::check_altitude(30_000.0),
+                || flightlin::model::atmosphere::check_altitude(30_000.0),
                 "OutOfRange",
             )),
         },
@@ -1338,8 +1338,12 @@ fn arg_cases() -> Vec<ArgCase> {
             words: &["--bank", "pi/2"],
             lib: Some((
                 || {
-                    flightlin::trim::FlightCondition::bank(60.0, 0.0, std::f64::consts::FRAC_PI_2)
-                        .validate()
+                    flightlin::analysis::trim::FlightCondition::bank(
+                        60.0,
+                        0.0,
+                        std::f64::consts::FRAC_PI_2,
+                    )
+                    .validate()
                 },
                 "OutOfRange",
             )),
@@ -1426,16 +1430,16 @@ fn trim_outside_an_error_table_is_reported() {
     let table = "\n[[aero.CL.tables]]\nargs = [\"alpha\"]\nalpha = [-0.1, 0.1]\nvalues = [0.0, 0.0]\nout_of_range = \"error\"\n";
     let text = format!("{TRAINER}{table}");
     let ac = buildup::parse(&text, "t.toml", "t").expect("valid");
-    let opts = flightlin::trim::TrimOptions::default();
-    assert!(flightlin::trim::trim(
+    let opts = flightlin::analysis::trim::TrimOptions::default();
+    assert!(flightlin::analysis::trim::trim(
         &ac,
-        &flightlin::trim::FlightCondition::level(60.0, 1000.0),
+        &flightlin::analysis::trim::FlightCondition::level(60.0, 1000.0),
         &opts
     )
     .is_ok());
-    match flightlin::trim::trim(
+    match flightlin::analysis::trim::trim(
         &ac,
-        &flightlin::trim::FlightCondition::level(30.0, 1000.0),
+        &flightlin::analysis::trim::FlightCondition::level(30.0, 1000.0),
         &opts,
     ) {
         Err(Error::OutOfRange {
@@ -1477,8 +1481,8 @@ fn trim_outside_an_error_table_is_reported() {
 /// the condition's check or fails with a typed error, never a NaN trim.
 #[test]
 fn zero_airspeed_in_the_build_up_model() {
-    use flightlin::aerodynamics::AirData;
-    use flightlin::buildup::{check_air_data, ModelChecks, MIN_AIRSPEED};
+    use flightlin::aero::buildup::{check_air_data, ModelChecks, MIN_AIRSPEED};
+    use flightlin::model::aerodynamics::AirData;
     use nalgebra::{SVector, Vector3};
     let ac = buildup::parse(TRAINER, "trainer.toml", "trainer").expect("valid");
     let air = |v: Vector3<f64>| AirData {
@@ -1519,10 +1523,10 @@ fn zero_airspeed_in_the_build_up_model() {
     // trims at and near zero airspeed in the library: a typed error, never
     // a trim (the solver itself does not call check_airspeed yet, so the
     // error may be the solver's)
-    let opts = flightlin::trim::TrimOptions::default();
+    let opts = flightlin::analysis::trim::TrimOptions::default();
     for v in [0.0, 1e-300, 1e-9, 1e-3] {
-        let c = flightlin::trim::FlightCondition::level(v, 1000.0);
-        match flightlin::trim::trim(&ac, &c, &opts) {
+        let c = flightlin::analysis::trim::FlightCondition::level(v, 1000.0);
+        match flightlin::analysis::trim::trim(&ac, &c, &opts) {
             Ok(t) => panic!("V = {v}: trimmed at {:?}", t.state),
             Err(e) => assert!(
                 matches!(

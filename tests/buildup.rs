@@ -2,12 +2,13 @@
 //! numbers and formulas, its dual-number Jacobians against finite
 //! differences, tables, the aircraft-file reader and its errors.
 
-use flightlin::aerodynamics::{AeroModel, AirData};
-use flightlin::atmosphere;
-use flightlin::buildup::*;
-use flightlin::linearize::{jacobian_of, seed, values};
-use flightlin::scalar::Scalar;
-use flightlin::trim::{trim, FlightCondition, TrimOptions};
+use flightlin::aero::buildup::*;
+use flightlin::io::aircraft_file::buildup::{load, parse, parse_monomial};
+use flightlin::analysis::linearize::{jacobian_of, seed, values};
+use flightlin::analysis::trim::{trim, FlightCondition, TrimOptions};
+use flightlin::model::aerodynamics::{AeroModel, AirData};
+use flightlin::model::atmosphere;
+use flightlin::model::scalar::Scalar;
 use flightlin::Error;
 use nalgebra::{SVector, Vector3};
 use num_dual::Dual64;

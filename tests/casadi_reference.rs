@@ -8,9 +8,9 @@
 //! produced those numbers: the model was written a second time in CasADi,
 //! with the kinematic rows in flightlin's form `S321(e) e' - omega`.
 
-use flightlin::atmosphere::density;
-use flightlin::buildup::load;
-use flightlin::linearize::{linearize_aircraft, linearize_rigid_fast};
+use flightlin::analysis::linearize::{linearize_aircraft, linearize_rigid_fast};
+use flightlin::io::aircraft_file::buildup::load;
+use flightlin::model::atmosphere::density;
 use nalgebra::{DMatrix, SVector};
 
 fn matrix(v: &serde_json::Value, key: &str) -> DMatrix<f64> {

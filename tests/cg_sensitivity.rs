@@ -1,5 +1,5 @@
 //! Eigenvalue sensitivities with respect to the position of the centre of
-//! gravity, checked by methods that do not use `flightlin::sensitivity`'s
+//! gravity, checked by methods that do not use `flightlin::analysis::sensitivity`'s
 //! CG transfer:
 //!
 //! 1. a *second model*: the equations of motion about the pole P, (2.23)
@@ -18,18 +18,18 @@
 
 mod common;
 
-use flightlin::aerodynamics::{AeroModel, AirData};
-use flightlin::aircraft_file::default_aircraft;
-use flightlin::chapter::ChapterScaling;
-use flightlin::eigen::eigenvalues;
-use flightlin::equations::{residual, row, state, N_STATES};
-use flightlin::gravity::gravity_body_p;
-use flightlin::kinematics::s321;
-use flightlin::linearize::{jacobians, reference_xdot, state_space, ImplicitSystem};
-use flightlin::rigid_body::{cross, mat_vec, PoleMass};
-use flightlin::scalar::{lift, Scalar};
-use flightlin::sensitivity::*;
-use flightlin::stability_derivatives::{arg, coef, DerivativeAircraft, LinearAero};
+use flightlin::aero::stability_derivatives::{arg, coef, DerivativeAircraft, LinearAero};
+use flightlin::analysis::chapter::ChapterScaling;
+use flightlin::analysis::eigen::eigenvalues;
+use flightlin::analysis::linearize::{jacobians, reference_xdot, state_space, ImplicitSystem};
+use flightlin::analysis::sensitivity::*;
+use flightlin::io::aircraft_file::default_aircraft;
+use flightlin::model::aerodynamics::{AeroModel, AirData};
+use flightlin::model::equations::{residual, row, state, N_STATES};
+use flightlin::model::gravity::gravity_body_p;
+use flightlin::model::kinematics::s321;
+use flightlin::model::rigid_body::{cross, mat_vec, PoleMass};
+use flightlin::model::scalar::{lift, Scalar};
 use nalgebra::{SMatrix, SVector, Vector3, Vector6};
 
 /// The aircraft written about the pole P (the point its derivatives are

@@ -12,11 +12,13 @@ use common::{
     aircraft_with, derivative_table, max_rel_diff, stability_axes_reference, symmetric_reference,
     CASES,
 };
-use flightlin::chapter::*;
-use flightlin::eigen::eigenvalues;
-use flightlin::equations::{residual, row, state};
-use flightlin::linearize::{jacobians, linearize_aircraft, reference_xdot, Linearization};
-use flightlin::stability_derivatives::{arg, coef, DerivativeAircraft};
+use flightlin::aero::stability_derivatives::{arg, coef, DerivativeAircraft};
+use flightlin::analysis::chapter::*;
+use flightlin::analysis::eigen::eigenvalues;
+use flightlin::analysis::linearize::{
+    jacobians, linearize_aircraft, reference_xdot, Linearization,
+};
+use flightlin::model::equations::{residual, row, state};
 use nalgebra::{SMatrix, SVector};
 use proptest::prelude::*;
 
@@ -212,19 +214,21 @@ proptest! {
 #[test]
 fn reference_rates_are_computed_not_assumed_zero() {
     let q0 = 0.2;
-    let mut t = flightlin::stability_derivatives::DerivativeTable::default();
+    let mut t = flightlin::aero::stability_derivatives::DerivativeTable::default();
     t.set("CZ_alpha", -5.0).unwrap();
     t.set("Cm_alpha", -1.0).unwrap();
     let ac = DerivativeAircraft {
         name: "pull-up".into(),
-        mass: flightlin::rigid_body::MassProperties::new(1000.0, 1000.0, 2000.0, 2800.0, 50.0)
-            .unwrap(),
-        geometry: flightlin::stability_derivatives::Geometry {
+        mass: flightlin::model::rigid_body::MassProperties::new(
+            1000.0, 1000.0, 2000.0, 2800.0, 50.0,
+        )
+        .unwrap(),
+        geometry: flightlin::aero::stability_derivatives::Geometry {
             s: 16.0,
             b: 10.0,
             c: 1.5,
         },
-        reference: flightlin::stability_derivatives::Reference::symmetric(
+        reference: flightlin::aero::stability_derivatives::Reference::symmetric(
             60.0, 0.05, 0.1, q0, 1.2, 9.80665,
         ),
         derivatives: t,

@@ -182,14 +182,14 @@ fn modes_of_the_twelve_state_model() {
     );
     assert_eq!(names("position"), ["north position", "east position"]);
     // the library's modes of the same trim, through the JSON
-    let ac = flightlin::buildup::load(concat!(
+    let ac = flightlin::io::aircraft_file::buildup::load(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/aircraft/trainer.toml"
     ))
     .unwrap();
     let lib = flightlin::cli::modes::twelve_state_report(
         &ac,
-        &flightlin::trim::FlightCondition::level(60.0, 1000.0),
+        &flightlin::analysis::trim::FlightCondition::level(60.0, 1000.0),
     )
     .unwrap();
     let h = &v["longitudinal"][2];

@@ -6,7 +6,7 @@
 //! written is exit status 1 and leaves no file.
 
 mod common;
-use flightlin::export::{parse_csv, parse_markdown, parse_matlab, parse_python, ParsedMatrix};
+use flightlin::io::export::{parse_csv, parse_markdown, parse_matlab, parse_python, ParsedMatrix};
 use nalgebra::DMatrix;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};

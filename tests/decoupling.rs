@@ -43,13 +43,15 @@
 mod common;
 
 use common::{aircraft_with, derivative_table, general_reference, symmetric_reference, CASES};
-use flightlin::chapter::{coupling_entries, decouples, ChapterScaling, LON_COLS, LON_IN, LON_ROWS};
-use flightlin::equations::{input, row, state};
-use flightlin::linearize::{linearize_aircraft, Linearization};
-use flightlin::rigid_body::MassProperties;
-use flightlin::stability_derivatives::{
+use flightlin::aero::stability_derivatives::{
     DerivativeAircraft, DerivativeTable, Reference, N_ARGUMENTS, N_COEFFICIENTS,
 };
+use flightlin::analysis::chapter::{
+    coupling_entries, decouples, ChapterScaling, LON_COLS, LON_IN, LON_ROWS,
+};
+use flightlin::analysis::linearize::{linearize_aircraft, Linearization};
+use flightlin::model::equations::{input, row, state};
+use flightlin::model::rigid_body::MassProperties;
 use nalgebra::SVector;
 use proptest::prelude::*;
 use std::collections::{BTreeMap, BTreeSet};

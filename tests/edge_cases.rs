@@ -6,10 +6,10 @@
 //! Expected values come from hand derivations stated at each test, not from
 //! the code under test.
 
-use flightlin::aircraft_file::default_aircraft;
-use flightlin::linearize::{linearize_aircraft, mass_condition, ILL_CONDITIONED};
-use flightlin::report::linearize_report;
-use flightlin::stability_derivatives::DerivativeAircraft;
+use flightlin::aero::stability_derivatives::DerivativeAircraft;
+use flightlin::analysis::linearize::{linearize_aircraft, mass_condition, ILL_CONDITIONED};
+use flightlin::io::aircraft_file::default_aircraft;
+use flightlin::io::report::linearize_report;
 use flightlin::Error;
 use nalgebra::SVector;
 
@@ -119,8 +119,8 @@ fn pitch_at_ninety_degrees_is_the_euler_singularity_and_near_it_is_finite() {
 
 #[test]
 fn a_non_finite_state_matrix_gives_nan_eigenvalues_without_looping() {
-    use flightlin::eigen::eigenvalues;
-    use flightlin::sweep::eigenvalues4;
+    use flightlin::analysis::eigen::eigenvalues;
+    use flightlin::analysis::sweep::eigenvalues4;
     let mut a = nalgebra::SMatrix::<f64, 5, 5>::identity();
     a[(1, 2)] = f64::NAN;
     let ev = eigenvalues(&a);
@@ -158,8 +158,8 @@ fn enormous_derivatives_are_refused_by_name_not_looped_on() {
 
 #[test]
 fn a_trim_at_or_near_zero_airspeed_names_the_airspeed() {
-    use flightlin::trim::{trim, FlightCondition, TrimOptions};
-    let ac = flightlin::buildup::load(concat!(
+    use flightlin::analysis::trim::{trim, FlightCondition, TrimOptions};
+    let ac = flightlin::io::aircraft_file::buildup::load(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/aircraft/trainer.toml"
     ))

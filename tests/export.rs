@@ -6,11 +6,11 @@
 //! matrices and names the `ss` objects hold are compared bit for bit.
 
 mod common;
-use flightlin::aircraft_file::default_aircraft;
-use flightlin::chapter::{project_lateral, project_longitudinal, ChapterScaling};
-use flightlin::export::*;
-use flightlin::linearize::linearize_aircraft;
-use flightlin::outputs::{derivative_aircraft_model, Output, StateSpace};
+use flightlin::analysis::chapter::{project_lateral, project_longitudinal, ChapterScaling};
+use flightlin::analysis::linearize::linearize_aircraft;
+use flightlin::analysis::outputs::{derivative_aircraft_model, Output, StateSpace};
+use flightlin::io::aircraft_file::default_aircraft;
+use flightlin::io::export::*;
 use nalgebra::{DMatrix, SVector};
 use std::process::Command;
 

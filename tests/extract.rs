@@ -3,14 +3,16 @@
 //! formulas), and the round trip: the derivative aircraft built from the
 //! table has the nonlinear model's A and B.
 
-use flightlin::buildup::load;
-use flightlin::chapter::{decouples, project_lateral, project_longitudinal, ChapterScaling};
-use flightlin::extract::{derivative_aircraft, derivative_table};
-use flightlin::linearize::linearize_aircraft;
-use flightlin::trim::{trim, FlightCondition, TrimOptions};
+use flightlin::analysis::chapter::{
+    decouples, project_lateral, project_longitudinal, ChapterScaling,
+};
+use flightlin::analysis::extract::{derivative_aircraft, derivative_table};
+use flightlin::analysis::linearize::linearize_aircraft;
+use flightlin::analysis::trim::{trim, FlightCondition, TrimOptions};
+use flightlin::io::aircraft_file::buildup::load;
 use nalgebra::SVector;
 
-fn trainer() -> flightlin::buildup::NonlinearAircraft<flightlin::buildup::BuildUp> {
+fn trainer() -> flightlin::aero::buildup::NonlinearAircraft<flightlin::aero::buildup::BuildUp> {
     load(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/aircraft/trainer.toml"

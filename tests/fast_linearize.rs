@@ -4,7 +4,7 @@
 mod common;
 
 use common::{aircraft_with, derivative_table, general_reference, max_rel_diff, CASES};
-use flightlin::linearize::{linearize_aircraft, linearize_rigid_fast};
+use flightlin::analysis::linearize::{linearize_aircraft, linearize_rigid_fast};
 use nalgebra::SVector;
 use proptest::prelude::*;
 
@@ -48,7 +48,7 @@ proptest! {
         let x0 = ac.reference.x0();
         let u0 = SVector::<f64, 4>::zeros();
         let lin = linearize_aircraft(&sys, &x0, &u0).unwrap();
-        let (a, b) = flightlin::linearize::state_space_explicit(&sys, &x0, &u0).unwrap();
+        let (a, b) = flightlin::analysis::linearize::state_space_explicit(&sys, &x0, &u0).unwrap();
         prop_assert!(max_rel_diff(&lin.a, &a) < 1e-11, "A {} vs {}", lin.a, a);
         prop_assert!(max_rel_diff(&lin.b, &b) < 1e-11);
     }

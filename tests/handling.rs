@@ -1,8 +1,8 @@
 //! Handling-quality levels against the MIL-F-8785C limits, with modes built
 //! from chosen eigenvalues (the limits are the independent expected values).
 
-use flightlin::handling::*;
-use flightlin::modes::{characteristics, Mode};
+use flightlin::analysis::handling::*;
+use flightlin::analysis::modes::{characteristics, Mode};
 
 fn mode(name: &str, re: f64, im: f64) -> Mode {
     let (wn, zeta, period, t_half) = characteristics(re, im);

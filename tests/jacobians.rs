@@ -9,9 +9,11 @@
 mod common;
 
 use common::{aircraft_with, derivative_table, general_reference, symmetric_reference, CASES};
-use flightlin::equations::{residual, state, RigidAircraft, StateVector, N_STATES};
-use flightlin::linearize::{jacobians, linearize_aircraft, reference_xdot};
-use flightlin::stability_derivatives::{arg, coef, DerivativeAircraft, LinearAero, Reference};
+use flightlin::aero::stability_derivatives::{
+    arg, coef, DerivativeAircraft, LinearAero, Reference,
+};
+use flightlin::analysis::linearize::{jacobians, linearize_aircraft, reference_xdot};
+use flightlin::model::equations::{residual, state, RigidAircraft, StateVector, N_STATES};
 use flightlin::Error;
 use nalgebra::{SMatrix, SVector};
 use proptest::prelude::*;
@@ -349,9 +351,11 @@ fn vertical_attitude_is_an_euler_singularity() {
         ));
         let ac = DerivativeAircraft {
             name: "vertical".into(),
-            mass: flightlin::rigid_body::MassProperties::new(1000.0, 1000.0, 3000.0, 3500.0, 50.0)
-                .unwrap(),
-            geometry: flightlin::stability_derivatives::Geometry {
+            mass: flightlin::model::rigid_body::MassProperties::new(
+                1000.0, 1000.0, 3000.0, 3500.0, 50.0,
+            )
+            .unwrap(),
+            geometry: flightlin::aero::stability_derivatives::Geometry {
                 s: 16.0,
                 b: 10.0,
                 c: 1.6,

@@ -9,12 +9,12 @@
 
 mod common;
 
-use flightlin::buildup::load;
-use flightlin::equations::residual;
-use flightlin::jet::{jacobian_of as jet_jacobian, seed as jet_seed, ForwardDual, Jet64};
-use flightlin::linearize::{jacobian_of as dual_jacobian, seed as dual_seed};
-use flightlin::scalar::Scalar;
-use flightlin::trim::{trim, FlightCondition, TrimOptions};
+use flightlin::analysis::linearize::{jacobian_of as dual_jacobian, seed as dual_seed};
+use flightlin::analysis::trim::{trim, FlightCondition, TrimOptions};
+use flightlin::io::aircraft_file::buildup::load;
+use flightlin::model::equations::residual;
+use flightlin::model::jet::{jacobian_of as jet_jacobian, seed as jet_seed, ForwardDual, Jet64};
+use flightlin::model::scalar::Scalar;
 use nalgebra::SVector;
 use num_dual::{Derivative, DualNum, DualSVec64};
 use proptest::prelude::*;
@@ -154,7 +154,7 @@ proptest! {
         let z = SVector::<f64, 3>::new(u, w, theta);
         let uu = SVector::<f64, 4>::from(ctl);
         fn run<J: ForwardDual<3>>(
-            rigid: &flightlin::equations::RigidAircraft<&flightlin::buildup::BuildUp>,
+            rigid: &flightlin::model::equations::RigidAircraft<&flightlin::aero::buildup::BuildUp>,
             z: &SVector<f64, 3>,
             q: f64,
             uu: &SVector<f64, 4>,
@@ -230,7 +230,7 @@ fn level_trim_with_jets_matches_the_published_values() {
 /// second-order duals take `num-dual`'s path (`cos'' 0 = -1`).
 #[test]
 fn elementary_functions_match_num_dual() {
-    use flightlin::scalar::{asin, atan2, sin_cos};
+    use flightlin::model::scalar::{asin, atan2, sin_cos};
     use num_dual::{Dual2_64, Dual64};
     let close = |a: f64, b: f64, what: &str| {
         assert!(

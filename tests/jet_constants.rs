@@ -4,13 +4,13 @@
 //! to multiply by the infinite slope, so its Jacobian stays finite, as
 //! with `num-dual`'s own types, whose constants have no derivative part.
 
-use flightlin::aerodynamics::{Actions, AeroModel, AirData};
-use flightlin::buildup::{ControlLimits, ModelChecks, NonlinearAircraft};
-use flightlin::jet::Jet64;
-use flightlin::rigid_body::MassProperties;
-use flightlin::scalar::Scalar;
-use flightlin::stability_derivatives::Geometry;
-use flightlin::trim::{trim, FlightCondition, TrimOptions};
+use flightlin::aero::buildup::{ControlLimits, ModelChecks, NonlinearAircraft};
+use flightlin::aero::stability_derivatives::Geometry;
+use flightlin::analysis::trim::{trim, FlightCondition, TrimOptions};
+use flightlin::model::aerodynamics::{Actions, AeroModel, AirData};
+use flightlin::model::jet::Jet64;
+use flightlin::model::rigid_body::MassProperties;
+use flightlin::model::scalar::Scalar;
 use nalgebra::Vector3;
 use num_dual::{DualNum, DualSVec64};
 

@@ -10,8 +10,8 @@
 mod common;
 
 use common::CASES;
-use flightlin::gravity::{gravity_body, gravity_jacobian};
-use flightlin::kinematics::{
+use flightlin::model::gravity::{gravity_body, gravity_jacobian};
+use flightlin::model::kinematics::{
     body_to_ned, euler_rates, ned_to_body, s321, s321_inv, SINGULAR_COS_THETA,
 };
 use flightlin::Error;

@@ -6,9 +6,9 @@
 //! physical values. Also the regression inputs found by fuzzing
 //! (`fuzz/seeds/`).
 
-use flightlin::aircraft_file::{self, FileFormat};
-use flightlin::buildup;
-use flightlin::verify;
+use flightlin::io::aircraft_file::buildup;
+use flightlin::io::aircraft_file::{self, FileFormat};
+use flightlin::io::verify;
 use flightlin::Error;
 use proptest::prelude::*;
 

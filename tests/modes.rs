@@ -1,11 +1,13 @@
 //! Modal analysis: eigenpairs satisfy `A v = lambda v`, modes are named by
 //! their physics, and the Navion's modes match the published ones.
 
-use flightlin::chapter::{project_lateral, project_longitudinal, ChapterScaling};
-use flightlin::linearize::linearize_aircraft;
-use flightlin::modes::*;
-use flightlin::rigid_body::MassProperties;
-use flightlin::stability_derivatives::{DerivativeAircraft, DerivativeTable, Geometry, Reference};
+use flightlin::aero::stability_derivatives::{
+    DerivativeAircraft, DerivativeTable, Geometry, Reference,
+};
+use flightlin::analysis::chapter::{project_lateral, project_longitudinal, ChapterScaling};
+use flightlin::analysis::linearize::linearize_aircraft;
+use flightlin::analysis::modes::*;
+use flightlin::model::rigid_body::MassProperties;
 use nalgebra::SVector;
 
 const FT: f64 = 0.3048;
@@ -77,8 +79,8 @@ fn modes_of(
 ) -> (
     Vec<Mode>,
     Vec<Mode>,
-    flightlin::linearize::Linearization<4, 2>,
-    flightlin::linearize::Linearization<5, 2>,
+    flightlin::analysis::linearize::Linearization<4, 2>,
+    flightlin::analysis::linearize::Linearization<5, 2>,
 ) {
     let sys = ac.rigid_aircraft();
     let lin = linearize_aircraft(&sys, &ac.reference.x0(), &SVector::zeros()).unwrap();

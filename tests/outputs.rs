@@ -6,11 +6,13 @@
 mod common;
 
 use common::{aircraft_with, derivative_table, general_reference, symmetric_reference, CASES};
-use flightlin::aircraft_file::default_aircraft;
-use flightlin::equations::{residual, state, RigidAircraft, StateVector};
-use flightlin::linearize::{jacobians, linearize_aircraft, reference_xdot, Linearization};
-use flightlin::outputs::*;
-use flightlin::stability_derivatives::{arg, coef, DerivativeAircraft, LinearAero};
+use flightlin::aero::stability_derivatives::{arg, coef, DerivativeAircraft, LinearAero};
+use flightlin::analysis::linearize::{
+    jacobians, linearize_aircraft, reference_xdot, Linearization,
+};
+use flightlin::analysis::outputs::*;
+use flightlin::io::aircraft_file::default_aircraft;
+use flightlin::model::equations::{residual, state, RigidAircraft, StateVector};
 use flightlin::Error;
 use nalgebra::{DMatrix, SVector};
 use proptest::prelude::*;

@@ -1,15 +1,15 @@
 //! Plots: every kind writes a well-formed SVG (the default) or an 800x600
 //! PNG, returns the path it wrote, and leaves no file behind when it fails.
 
-use flightlin::chapter::{project_lateral, project_longitudinal, ChapterScaling};
-use flightlin::equations::state;
-use flightlin::linearize::linearize_aircraft;
-use flightlin::modes::{lateral_modes, longitudinal_modes, Mode};
-use flightlin::plot::*;
-use flightlin::response::{
+use flightlin::aero::stability_derivatives::DerivativeAircraft;
+use flightlin::analysis::chapter::{project_lateral, project_longitudinal, ChapterScaling};
+use flightlin::analysis::linearize::linearize_aircraft;
+use flightlin::analysis::modes::{lateral_modes, longitudinal_modes, Mode};
+use flightlin::analysis::response::{
     compare_derivative_aircraft, Comparison, Control, InputSignal, Integrator, SimulationOptions,
 };
-use flightlin::stability_derivatives::DerivativeAircraft;
+use flightlin::io::plot::*;
+use flightlin::model::equations::state;
 use flightlin::Error;
 use nalgebra::SVector;
 use std::path::{Path, PathBuf};
@@ -17,7 +17,7 @@ use std::path::{Path, PathBuf};
 /// The built-in default aircraft: the Navion of Nelson (1998), Appendix B
 /// (`aircraft/navion.toml`).
 fn navion() -> DerivativeAircraft {
-    flightlin::aircraft_file::default_aircraft().expect("the built-in aircraft loads")
+    flightlin::io::aircraft_file::default_aircraft().expect("the built-in aircraft loads")
 }
 
 fn modes() -> (Vec<Mode>, Vec<Mode>) {
@@ -338,15 +338,15 @@ fn sweep_points_are_sorted_and_non_finite_ones_skipped() {
 /// The 12-state model of the trainer at W2 (60 m/s, 1000 m): its modes in
 /// three groups, with the height mode and the three neutral roots at the
 /// origin.
-fn twelve_state_modes_w2() -> flightlin::modes::TwelveStateModes {
-    let ac = flightlin::buildup::load(concat!(
+fn twelve_state_modes_w2() -> flightlin::analysis::modes::TwelveStateModes {
+    let ac = flightlin::io::aircraft_file::buildup::load(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/aircraft/trainer.toml"
     ))
     .unwrap();
     let r = flightlin::cli::modes::twelve_state_report(
         &ac,
-        &flightlin::trim::FlightCondition::level(60.0, 1000.0),
+        &flightlin::analysis::trim::FlightCondition::level(60.0, 1000.0),
     )
     .unwrap();
     r.modes

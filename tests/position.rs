@@ -1,18 +1,18 @@
 //! The 12-state model (position states, density following altitude).
 
-use flightlin::buildup::load;
-use flightlin::chapter::{project_lateral, project_longitudinal, ChapterScaling};
-use flightlin::eigen::eigenvalues;
-use flightlin::equations::residual;
-use flightlin::linearize::linearize_aircraft;
-use flightlin::modes::{
+use flightlin::analysis::chapter::{project_lateral, project_longitudinal, ChapterScaling};
+use flightlin::analysis::eigen::eigenvalues;
+use flightlin::analysis::linearize::linearize_aircraft;
+use flightlin::analysis::modes::{
     eigen_residual, lateral_modes, longitudinal_modes, twelve_state_modes, TwelveStateModes,
 };
-use flightlin::position::{linearize12, state12, DOWN};
-use flightlin::trim::{trim, FlightCondition, TrimOptions};
+use flightlin::analysis::position::{linearize12, state12, DOWN};
+use flightlin::analysis::trim::{trim, FlightCondition, TrimOptions};
+use flightlin::io::aircraft_file::buildup::load;
+use flightlin::model::equations::residual;
 use nalgebra::{Complex, SVector};
 
-fn trainer() -> flightlin::buildup::NonlinearAircraft<flightlin::buildup::BuildUp> {
+fn trainer() -> flightlin::aero::buildup::NonlinearAircraft<flightlin::aero::buildup::BuildUp> {
     load(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/aircraft/trainer.toml"
@@ -40,7 +40,7 @@ fn nine_state_blocks_are_unchanged_and_down_column_is_the_density_gradient() {
     assert!((u9 - l9.u).abs().max() <= 1e-14 * l9.u.abs().max());
     // d F / d down = -dF/dh through the density: central differences of the
     // 9-state residual at the ISA densities of h +- 1 m
-    let rho = |h: f64| flightlin::atmosphere::density_checked(h).unwrap();
+    let rho = |h: f64| flightlin::model::atmosphere::density_checked(h).unwrap();
     let f = |hh: f64| residual(&ac.at_density(rho(hh)), &t.xdot, &t.state, &t.controls);
     let fd = -(f(h + 1.0) - f(h - 1.0)) / 2.0;
     for i in 0..9 {
@@ -90,10 +90,10 @@ fn height_mode_appears_in_the_twelve_state_model() {
 
 /// The trainer's W2 trim (60 m/s, 1000 m, level) and its 12-state model.
 fn w2() -> (
-    flightlin::buildup::NonlinearAircraft<flightlin::buildup::BuildUp>,
-    flightlin::trim::TrimResult,
+    flightlin::aero::buildup::NonlinearAircraft<flightlin::aero::buildup::BuildUp>,
+    flightlin::analysis::trim::TrimResult,
     SVector<f64, 12>,
-    flightlin::linearize::Linearization<12, 4>,
+    flightlin::analysis::linearize::Linearization<12, 4>,
 ) {
     let ac = trainer();
     let t = trim(
@@ -134,11 +134,11 @@ const ALL_NAMES: [&str; 9] = [
 /// the slow climb, an error of about 2 % here (measured: -5.846e-4 against
 /// -5.745e-4 1/s).
 fn quasi_static_height_root(
-    ac: &flightlin::buildup::NonlinearAircraft<flightlin::buildup::BuildUp>,
-    t: &flightlin::trim::TrimResult,
+    ac: &flightlin::aero::buildup::NonlinearAircraft<flightlin::aero::buildup::BuildUp>,
+    t: &flightlin::analysis::trim::TrimResult,
     h: f64,
 ) -> f64 {
-    use flightlin::trim::{trim_general, Constraint, GeneralTrim, TrimVariable};
+    use flightlin::analysis::trim::{trim_general, Constraint, GeneralTrim, TrimVariable};
     let gamma_at = |hh: f64| {
         let spec = GeneralTrim {
             altitude: hh,
@@ -211,7 +211,7 @@ fn twelve_state_modes_of_the_trainer_at_w2() {
     );
     assert!(h.eigenvalue.0 < 0.0 && h.eigenvalue.0 > -1e-3);
     assert_eq!(h.normalized_on, "down");
-    let shape = |md: &flightlin::modes::Mode, s: &str| {
+    let shape = |md: &flightlin::analysis::modes::Mode, s: &str| {
         md.shape.iter().find(|x| x.0 == s).map(|x| x.1).unwrap()
     };
     // per metre of altitude: millimetres per second of speed, micro-radians
@@ -250,7 +250,7 @@ fn twelve_state_modes_of_the_trainer_at_w2() {
     // the same modes as the 9-state chapter forms of the derivative aircraft
     // at the trim (lateral: the density gradient does not enter; longitudinal:
     // close, the gradient moves them a little)
-    let dac = flightlin::extract::derivative_aircraft(&ac, &t).unwrap();
+    let dac = flightlin::analysis::extract::derivative_aircraft(&ac, &t).unwrap();
     let lin9 = linearize_aircraft(
         &dac.rigid_aircraft(),
         &dac.reference.x0(),
@@ -274,7 +274,9 @@ fn twelve_state_modes_of_the_trainer_at_w2() {
         }
     }
     // groups
-    let group = |g: &[flightlin::modes::Mode]| g.iter().map(|m| m.name.clone()).collect::<Vec<_>>();
+    let group = |g: &[flightlin::analysis::modes::Mode]| {
+        g.iter().map(|m| m.name.clone()).collect::<Vec<_>>()
+    };
     assert_eq!(
         group(&m.longitudinal),
         ["short period", "phugoid", "height"]

@@ -3,17 +3,17 @@
 //! in the amplitude, the convergence order of RK4, the adaptive pair against
 //! its tolerance, the reference staying put, and the typed errors.
 
-use flightlin::equations::{input, state, InputVector, StateVector, N_STATES};
-use flightlin::linearize::linearize_aircraft;
-use flightlin::response::*;
-use flightlin::stability_derivatives::DerivativeAircraft;
+use flightlin::aero::stability_derivatives::DerivativeAircraft;
+use flightlin::analysis::linearize::linearize_aircraft;
+use flightlin::analysis::response::*;
+use flightlin::model::equations::{input, state, InputVector, StateVector, N_STATES};
 use flightlin::Error;
 use nalgebra::{SMatrix, SVector};
 
 /// The built-in default aircraft: the Navion of Nelson (1998), Appendix B
 /// (`aircraft/navion.toml`).
 fn navion() -> DerivativeAircraft {
-    flightlin::aircraft_file::default_aircraft().expect("the built-in aircraft loads")
+    flightlin::io::aircraft_file::default_aircraft().expect("the built-in aircraft loads")
 }
 
 fn rk4(step: f64, duration: f64, output_interval: f64) -> SimulationOptions {

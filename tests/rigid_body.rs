@@ -11,7 +11,7 @@
 mod common;
 
 use common::{mass_properties, CASES};
-use flightlin::rigid_body::{
+use flightlin::model::rigid_body::{
     cross, cross_matrix, rotational_inertia, south_west_cross, translational_inertia,
     MassProperties, PoleMass,
 };

@@ -4,13 +4,13 @@
 mod common;
 
 use common::{aircraft_with, derivative_table, symmetric_reference};
-use flightlin::chapter::{project_lateral, project_longitudinal, ChapterScaling};
-use flightlin::equations::residual;
-use flightlin::linearize::Linearization;
-use flightlin::linearize::{jacobians, linearize_aircraft, reference_xdot};
-use flightlin::modes::{lateral_modes, longitudinal_modes, Mode};
-use flightlin::sensitivity::*;
-use flightlin::stability_derivatives::DerivativeAircraft;
+use flightlin::aero::stability_derivatives::DerivativeAircraft;
+use flightlin::analysis::chapter::{project_lateral, project_longitudinal, ChapterScaling};
+use flightlin::analysis::linearize::Linearization;
+use flightlin::analysis::linearize::{jacobians, linearize_aircraft, reference_xdot};
+use flightlin::analysis::modes::{lateral_modes, longitudinal_modes, Mode};
+use flightlin::analysis::sensitivity::*;
+use flightlin::model::equations::residual;
 use nalgebra::{SVector, Vector3};
 use proptest::prelude::*;
 

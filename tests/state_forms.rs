@@ -6,15 +6,15 @@
 mod common;
 
 use common::{aircraft_with, derivative_table, general_reference, symmetric_reference, CASES};
-use flightlin::aircraft_file::default_aircraft;
-use flightlin::chapter::{project_longitudinal, ChapterScaling, LON_COLS, LON_ROWS};
-use flightlin::eigen::eigenvalues;
-use flightlin::equations::state;
-use flightlin::linearize::{linearize_aircraft, Linearization};
-use flightlin::outputs::{derivative_aircraft_model, Output};
-use flightlin::stability_derivatives::DerivativeAircraft;
-use flightlin::state_forms::*;
-use flightlin::transfer::{transfer_function, Reduction};
+use flightlin::aero::stability_derivatives::DerivativeAircraft;
+use flightlin::analysis::chapter::{project_longitudinal, ChapterScaling, LON_COLS, LON_ROWS};
+use flightlin::analysis::eigen::eigenvalues;
+use flightlin::analysis::linearize::{linearize_aircraft, Linearization};
+use flightlin::analysis::outputs::{derivative_aircraft_model, Output};
+use flightlin::analysis::state_forms::*;
+use flightlin::analysis::transfer::{transfer_function, Reduction};
+use flightlin::io::aircraft_file::default_aircraft;
+use flightlin::model::equations::state;
 use nalgebra::{SMatrix, SVector, Vector3};
 use proptest::prelude::*;
 
@@ -220,7 +220,7 @@ fn names_and_errors() {
     assert!(air_data_jacobians(&Vector3::new(0.0, 10.0, 0.0)).is_err());
     // a form applies to the body model only
     let lin = lin_of(&dac);
-    let lon = flightlin::outputs::StateSpace::from_linearization(
+    let lon = flightlin::analysis::outputs::StateSpace::from_linearization(
         &project_longitudinal(&lin, &s).unwrap(),
     );
     let fc = FormChange::new(StateForm::Stability, &dac.reference.x0()).unwrap();

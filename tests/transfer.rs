@@ -6,13 +6,13 @@
 mod common;
 
 use common::{aircraft_with, derivative_table, symmetric_reference, CASES};
-use flightlin::aircraft_file::default_aircraft;
-use flightlin::chapter::{project_lateral, project_longitudinal, ChapterScaling};
-use flightlin::eigen::eigenvalues;
-use flightlin::linearize::linearize_aircraft;
-use flightlin::outputs::{derivative_aircraft_model, Output, StateSpace};
-use flightlin::stability_derivatives::DerivativeAircraft;
-use flightlin::transfer::*;
+use flightlin::aero::stability_derivatives::DerivativeAircraft;
+use flightlin::analysis::chapter::{project_lateral, project_longitudinal, ChapterScaling};
+use flightlin::analysis::eigen::eigenvalues;
+use flightlin::analysis::linearize::linearize_aircraft;
+use flightlin::analysis::outputs::{derivative_aircraft_model, Output, StateSpace};
+use flightlin::analysis::transfer::*;
+use flightlin::io::aircraft_file::default_aircraft;
 use nalgebra::{Complex, DMatrix, DVector, SVector};
 use proptest::prelude::*;
 

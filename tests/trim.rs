@@ -4,14 +4,15 @@
 //!
 //! Run with `cargo test --release --test trim`.
 
-use flightlin::aerodynamics::{Actions, AeroModel, AirData};
-use flightlin::buildup::{load, BuildUp, ControlLimits, ModelChecks, NonlinearAircraft};
-use flightlin::equations::StateVector;
-use flightlin::linearize::reference_xdot;
-use flightlin::rigid_body::MassProperties;
-use flightlin::scalar::{lift, Scalar};
-use flightlin::stability_derivatives::Geometry;
-use flightlin::trim::*;
+use flightlin::aero::buildup::{BuildUp, ControlLimits, ModelChecks, NonlinearAircraft};
+use flightlin::aero::stability_derivatives::Geometry;
+use flightlin::analysis::linearize::reference_xdot;
+use flightlin::analysis::trim::*;
+use flightlin::io::aircraft_file::buildup::load;
+use flightlin::model::aerodynamics::{Actions, AeroModel, AirData};
+use flightlin::model::equations::StateVector;
+use flightlin::model::rigid_body::MassProperties;
+use flightlin::model::scalar::{lift, Scalar};
 use flightlin::Error;
 use nalgebra::{SVector, Vector3};
 use proptest::prelude::*;

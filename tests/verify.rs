@@ -2,7 +2,7 @@
 //! printed matrices, shipped as hand files, must reproduce the errata table
 //! (docs/errata.md) entry by entry, each with the condition the table gives.
 
-use flightlin::verify::*;
+use flightlin::io::verify::*;
 
 fn hand(name: &str) -> HandModel {
     load_hand(&format!("{}/hand/{name}", env!("CARGO_MANIFEST_DIR"))).unwrap()

@@ -7,10 +7,10 @@
 
 use clap::Parser;
 use flightlin::cli::{Cli, Command};
-use flightlin::sweep::Range;
+use flightlin::analysis::sweep::Range;
 use libfuzzer_sys::fuzz_target;
 
-fn check_condition(c: &flightlin::trim::FlightCondition) {
+fn check_condition(c: &flightlin::analysis::trim::FlightCondition) {
     assert!(c.airspeed.is_finite() && c.airspeed > 0.0, "{c:?}");
     assert!((0.0..=20_000.0).contains(&c.altitude), "{c:?}");
     assert!(c.gamma.is_finite(), "{c:?}");

@@ -1,11 +1,11 @@
-//! Fuzz the derivative-aircraft loader (`flightlin::aircraft_file::parse`)
+//! Fuzz the derivative-aircraft loader (`flightlin::io::aircraft_file::parse`)
 //! on TOML and JSON text. The first byte picks the format; the rest is the
 //! file. An accepted aircraft must be finite and physical, and must
 //! linearize without a panic.
 #![no_main]
 
-use flightlin::aircraft_file::{parse, FileFormat};
-use flightlin::stability_derivatives::DerivativeAircraft;
+use flightlin::io::aircraft_file::{parse, FileFormat};
+use flightlin::aero::stability_derivatives::DerivativeAircraft;
 use libfuzzer_sys::fuzz_target;
 
 fn check_physical(ac: &DerivativeAircraft) {
@@ -43,14 +43,14 @@ fuzz_target!(|data: &[u8]| {
         Ok(ac) => {
             check_physical(&ac);
             // the linearization must give a typed error or finite matrices
-            if let Ok(lin) = flightlin::linearize::linearize_aircraft(
+            if let Ok(lin) = flightlin::analysis::linearize::linearize_aircraft(
                 &ac.rigid_aircraft(),
                 &ac.reference.x0(),
                 &nalgebra::SVector::zeros(),
             ) {
                 // the eigenvalues of A must come back (a non-finite A once
                 // made the solver loop for ever: Cm_q = -1e308)
-                let _ = flightlin::eigen::eigenvalues(&lin.a);
+                let _ = flightlin::analysis::eigen::eigenvalues(&lin.a);
             }
         }
         Err(flightlin::Error::File { path, reason }) => {

@@ -1,9 +1,9 @@
-//! Fuzz the hand-matrix parser (`flightlin::verify::parse_hand`) and the
-//! evaluation of the parsed expressions (`flightlin::verify::verify` at one
+//! Fuzz the hand-matrix parser (`flightlin::io::verify::parse_hand`) and the
+//! evaluation of the parsed expressions (`flightlin::io::verify::verify` at one
 //! random aircraft per condition).
 #![no_main]
 
-use flightlin::verify::{parse_hand, verify, HandEntry};
+use flightlin::io::verify::{parse_hand, verify, HandEntry};
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {

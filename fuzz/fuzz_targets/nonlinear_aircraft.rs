@@ -1,11 +1,12 @@
 //! Fuzz the nonlinear (coefficient build-up) aircraft loader
-//! (`flightlin::buildup::parse`). An accepted aircraft must be finite and
+//! (`flightlin::io::aircraft_file::buildup::parse`). An accepted aircraft must be finite and
 //! physical; a trim of it must return `Ok` with finite numbers or a typed
 //! error, never panic.
 #![no_main]
 
-use flightlin::buildup::{parse, BuildUp, NonlinearAircraft};
-use flightlin::trim::{trim, FlightCondition, TrimOptions};
+use flightlin::aero::buildup::{BuildUp, NonlinearAircraft};
+use flightlin::io::aircraft_file::buildup::parse;
+use flightlin::analysis::trim::{trim, FlightCondition, TrimOptions};
 use libfuzzer_sys::fuzz_target;
 
 fn check_physical(ac: &NonlinearAircraft<BuildUp>) {
@@ -47,7 +48,7 @@ fuzz_target!(|data: &[u8]| {
                 if let Ok(lin) = t.linearize(&ac) {
                     assert!(lin.a.iter().all(|x| x.is_finite()), "NaN in A: {lin:?}");
                     assert!(lin.b.iter().all(|x| x.is_finite()), "NaN in B: {lin:?}");
-                    let _ = flightlin::eigen::eigenvalues(&lin.a);
+                    let _ = flightlin::analysis::eigen::eigenvalues(&lin.a);
                 }
             }
         }

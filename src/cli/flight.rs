@@ -2,18 +2,19 @@
 //! (coefficient build-up) aircraft files such as `aircraft/trainer.toml`.
 //! Every option is in SI units and radians.
 
-use crate::buildup::{self, BuildUp, NonlinearAircraft};
-use crate::chapter::{
+use crate::aero::buildup::{BuildUp, NonlinearAircraft};
+use crate::analysis::chapter::{
     decouples, max_coupling, project_lateral, project_longitudinal, ChapterScaling, LAT_ROWS,
     LON_ROWS,
 };
-use crate::eigen::eigenvalues;
-use crate::equations::{input, row, state};
+use crate::analysis::eigen::eigenvalues;
+use crate::analysis::extract::derivative_aircraft;
+use crate::analysis::sweep::{csv_header, csv_row, json_row, sweep, Range};
+use crate::analysis::trim::{trim, FlightCondition, TrimOptions, TrimResult};
 use crate::error::{Error, Result};
-use crate::extract::derivative_aircraft;
-use crate::report::NamedSystem;
-use crate::sweep::{csv_header, csv_row, json_row, sweep, Range};
-use crate::trim::{trim, FlightCondition, TrimOptions, TrimResult};
+use crate::io::aircraft_file::buildup;
+use crate::io::report::NamedSystem;
+use crate::model::equations::{input, row, state};
 use clap::Args;
 use std::fmt::Write as _;
 use std::io::Write as _;
@@ -198,7 +199,7 @@ pub fn load_nonlinear(path: &Path) -> Result<NonlinearAircraft<BuildUp>> {
 /// A short description of a flight condition, e.g. `coordinated level turn,
 /// turn rate 0.1 rad/s, V = 60 m/s, h = 1000 m`.
 pub fn describe(c: &Option<FlightCondition>) -> String {
-    use crate::trim::{Coordination, Maneuver, TurnSpec};
+    use crate::analysis::trim::{Coordination, Maneuver, TurnSpec};
     let Some(c) = c else {
         return "general trim".into();
     };
@@ -229,7 +230,7 @@ pub fn describe(c: &Option<FlightCondition>) -> String {
 /// ([`buildup::ModelChecks::check_airspeed`]: the build-up has no
 /// derivatives at zero airspeed), the error naming `--speed`.
 fn check_speed(ac: &NonlinearAircraft<BuildUp>, cond: &FlightCondition) -> Result<()> {
-    use crate::buildup::ModelChecks;
+    use crate::aero::buildup::ModelChecks;
     ac.aero.check_airspeed(cond.airspeed).map_err(|e| match e {
         Error::OutOfRange {
             field,
@@ -382,29 +383,29 @@ pub fn linearize_at_trim(
             "The trim does NOT decouple: the largest longitudinal-lateral coupling entry (chapter scaling) is {:.3e}.",
             max_coupling(&lin, &sc)
         );
-        let mut ent = crate::chapter::coupling_entries(&lin, &sc);
+        let mut ent = crate::analysis::chapter::coupling_entries(&lin, &sc);
         ent.sort_by(|a, b| b.value.abs().total_cmp(&a.value.abs()));
         for e in ent
             .iter()
             .take(8)
-            .filter(|e| e.value.abs() >= crate::chapter::DECOUPLING_TOLERANCE)
+            .filter(|e| e.value.abs() >= crate::analysis::chapter::DECOUPLING_TOLERANCE)
         {
             let _ = writeln!(s, "  {}[{}][{}] = {:.6e}", e.matrix, e.row, e.col, e.value);
         }
     }
-    let rep = crate::report::linearize_report(&da)?;
+    let rep = crate::io::report::linearize_report(&da)?;
     s.push_str(&rep.to_text());
     Ok(s)
 }
 
-/// Trim, then linearize the 12-state model ([`crate::position`]): the full
+/// Trim, then linearize the 12-state model ([`crate::analysis::position`]): the full
 /// A, B with state names and the eigenvalues (the height mode among them).
 pub fn linearize12_at_trim(
     ac: &NonlinearAircraft<BuildUp>,
     cond: &FlightCondition,
     json: bool,
 ) -> Result<String> {
-    use crate::position::{linearize12, state12, NAMES_12};
+    use crate::analysis::position::{linearize12, state12, NAMES_12};
     check_speed(ac, cond)?;
     let t = trim(ac, cond, &TrimOptions::default())?;
     let l = linearize12(ac, &state12(&t.state, 0.0, 0.0, t.altitude), &t.controls)?;
@@ -558,7 +559,7 @@ impl SweepJob {
     /// thread), handing each finished chunk to `sink`.
     fn run<F>(&self, sink: F) -> Result<usize>
     where
-        F: FnMut(&[crate::sweep::SweepPoint]) -> Result<()>,
+        F: FnMut(&[crate::analysis::sweep::SweepPoint]) -> Result<()>,
     {
         sweep(
             &self.ac,
@@ -571,7 +572,7 @@ impl SweepJob {
     }
 
     /// One output row (CSV or a JSON line), with its newline.
-    fn line(&self, p: &crate::sweep::SweepPoint) -> String {
+    fn line(&self, p: &crate::analysis::sweep::SweepPoint) -> String {
         if self.json {
             format!("{}\n", json_row(p))
         } else {
@@ -618,7 +619,7 @@ fn sweep_job(a: &SweepArgs) -> Result<SweepJob> {
         });
     }
     {
-        use crate::buildup::ModelChecks;
+        use crate::aero::buildup::ModelChecks;
         ac.aero
             .check_airspeed(speeds.start)
             .map_err(|e| Error::InvalidParameter {
@@ -627,14 +628,14 @@ fn sweep_job(a: &SweepArgs) -> Result<SweepJob> {
             })?;
     }
     for (end, h) in [("starts", alts.start), ("ends", alts.stop)] {
-        if crate::atmosphere::check_altitude(h).is_err() {
+        if crate::model::atmosphere::check_altitude(h).is_err() {
             return Err(Error::InvalidParameter {
                 field: "--altitude".into(),
                 reason: format!(
                     "the range `{}` {end} at {h} m, outside the atmosphere table ({} to {} m, ISA)",
                     a.altitude,
-                    crate::atmosphere::MIN_ALTITUDE,
-                    crate::atmosphere::MAX_ALTITUDE
+                    crate::model::atmosphere::MIN_ALTITUDE,
+                    crate::model::atmosphere::MAX_ALTITUDE
                 ),
             });
         }
@@ -862,15 +863,15 @@ pub fn derivatives_cmd(
     let t = trim(ac, cond, &TrimOptions::default())?;
     let da = derivative_aircraft(ac, &t)?;
     let text = format!(
-        "# Stability and control derivatives of {} at the trim: {}\n# extracted by dual numbers (flightlin::extract); the derivative aircraft has the same A, B.\n{}",
+        "# Stability and control derivatives of {} at the trim: {}\n# extracted by dual numbers (flightlin::analysis::extract); the derivative aircraft has the same A, B.\n{}",
         ac.name,
         describe(&Some(*cond)),
-        crate::aircraft_file::to_toml_string(&da)
+        crate::io::aircraft_file::to_toml_string(&da)
     );
     match out {
         None => Ok(text),
         Some(p) => {
-            crate::aircraft_file::save(&da, p)?;
+            crate::io::aircraft_file::save(&da, p)?;
             Ok(format!("{}\n", p.display()))
         }
     }

@@ -1,18 +1,18 @@
 //! The `modes`, `sensitivities` and `verify` subcommands.
 
-use crate::buildup::{BuildUp, NonlinearAircraft};
-use crate::chapter::{project_lateral, project_longitudinal, ChapterScaling};
-use crate::error::{Error, Result};
-use crate::handling::{self, AircraftClass, Category};
-use crate::linearize::linearize_aircraft;
-use crate::modes::{
+use crate::aero::buildup::{BuildUp, NonlinearAircraft};
+use crate::aero::stability_derivatives::{arg, coef, DerivativeAircraft};
+use crate::analysis::chapter::{project_lateral, project_longitudinal, ChapterScaling};
+use crate::analysis::handling::{self, AircraftClass, Category};
+use crate::analysis::linearize::linearize_aircraft;
+use crate::analysis::modes::{
     approximation_json, lateral_approximations, lateral_modes, longitudinal_approximations,
     longitudinal_modes, mode_json, twelve_state_modes, Approximation, Mode, TwelveStateModes,
 };
-use crate::position::{linearize12, state12, NAMES_12};
-use crate::stability_derivatives::{arg, coef, DerivativeAircraft};
-use crate::trim::{trim, FlightCondition, TrimOptions};
-use crate::verify::{load_hand, parse_hand, verify, Mismatch};
+use crate::analysis::position::{linearize12, state12, NAMES_12};
+use crate::analysis::trim::{trim, FlightCondition, TrimOptions};
+use crate::error::{Error, Result};
+use crate::io::verify::{load_hand, parse_hand, verify, Mismatch};
 use nalgebra::SVector;
 use std::fmt::Write as _;
 
@@ -41,12 +41,12 @@ pub fn modes_report(
 ) -> Result<ModesReport> {
     let lin = linearize_aircraft(&ac.rigid_aircraft(), &ac.reference.x0(), &SVector::zeros())?;
     let sc = ChapterScaling::of(ac);
-    if !crate::chapter::decouples(&lin, &sc) {
+    if !crate::analysis::chapter::decouples(&lin, &sc) {
         return Err(Error::InvalidParameter {
             field: "reference".into(),
             reason: format!(
                 "the reference does not decouple (largest coupling entry {:e}); modes are named in the decoupled forms (2.102), (2.109)",
-                crate::chapter::max_coupling(&lin, &sc)
+                crate::analysis::chapter::max_coupling(&lin, &sc)
             ),
         });
     }
@@ -168,8 +168,8 @@ fn write_modes(s: &mut String, title: &str, modes: &[Mode]) {
 }
 
 /// The modes of a nonlinear aircraft's 12-state model
-/// ([`crate::position`]) at a trim, named by
-/// [`crate::modes::twelve_state_modes`].
+/// ([`crate::analysis::position`]) at a trim, named by
+/// [`crate::analysis::modes::twelve_state_modes`].
 #[derive(Debug, Clone)]
 pub struct TwelveStateReport {
     /// Aircraft name.
@@ -287,7 +287,7 @@ pub fn parse_category(s: &str) -> Result<Category> {
 /// derivatives about the fixed point they were given at) are candidates
 /// like the others, ranked by the change per chord (span for `dy`) of shift.
 pub fn sensitivities_text(ac: &DerivativeAircraft, n: usize) -> Result<String> {
-    let (lon, lat) = crate::sensitivity::mode_sensitivities(ac)?;
+    let (lon, lat) = crate::analysis::sensitivity::mode_sensitivities(ac)?;
     let mut s = String::new();
     let _ = writeln!(
         s,
@@ -350,11 +350,11 @@ pub fn verify_text(hands: &[(String, Option<String>)], samples: usize) -> Result
         );
         for m in &ms {
             clean = false;
-            let erratum = crate::report::errata_for(
+            let erratum = crate::io::report::errata_for(
                 &m.matrix,
                 match h.form {
-                    crate::verify::HandForm::Longitudinal => "LON",
-                    crate::verify::HandForm::Lateral => "LAT",
+                    crate::io::verify::HandForm::Longitudinal => "LON",
+                    crate::io::verify::HandForm::Lateral => "LAT",
                 },
                 m.row_name,
                 m.col_name,

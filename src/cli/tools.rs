@@ -20,20 +20,22 @@
 //! input was fine, the output failed; no file is left behind.
 
 use super::{exit_status, load_or_default, OutputFormat, EXIT_FAILURE};
-use crate::chapter::{self, project_lateral, project_longitudinal, ChapterScaling};
-use crate::equations::state;
+use crate::aero::stability_derivatives::DerivativeAircraft;
+use crate::analysis::chapter::{self, project_lateral, project_longitudinal, ChapterScaling};
+use crate::analysis::linearize::linearize_aircraft;
+use crate::analysis::modes::{lateral_modes, longitudinal_modes, Mode};
+use crate::analysis::outputs::Output;
+use crate::analysis::response::{
+    compare_derivative_aircraft, Control, InputSignal, SimulationOptions,
+};
+use crate::analysis::transfer::{aircraft_transfer_function, format_tf, Reduction};
 use crate::error::{Error, Result};
-use crate::export::{self, ExportFormat};
-use crate::linearize::linearize_aircraft;
-use crate::modes::{lateral_modes, longitudinal_modes, Mode};
-use crate::outputs::Output;
-use crate::plot::{
+use crate::io::export::{self, ExportFormat};
+use crate::io::plot::{
     plot_mode_shape, plot_pole_map, plot_response, plot_sweep, PlotFormat, SweepPoint,
     LATERAL_STATES, LONGITUDINAL_STATES, MAX_PANELS,
 };
-use crate::response::{compare_derivative_aircraft, Control, InputSignal, SimulationOptions};
-use crate::stability_derivatives::DerivativeAircraft;
-use crate::transfer::{aircraft_transfer_function, format_tf, Reduction};
+use crate::model::equations::state;
 use clap::{Args, Subcommand, ValueEnum};
 use nalgebra::SVector;
 use std::fmt::Write as _;
@@ -118,7 +120,7 @@ fn invalid(option: &str, reason: impl Into<String>) -> Error {
 pub enum LinearizeFormat {
     /// Labelled matrices, for people (at most 100 columns).
     Text,
-    /// The JSON schema of [`crate::report`], for programs.
+    /// The JSON schema of [`crate::io::report`], for programs.
     Json,
     /// CSV, one block per matrix and model, lossless ([`export::to_csv`]).
     Csv,
@@ -214,7 +216,7 @@ pub fn export_linearization(
     outputs: &[Output],
 ) -> Result<String> {
     let models = export::aircraft_models(ac, outputs)?;
-    let refs: Vec<(&str, &crate::outputs::StateSpace)> =
+    let refs: Vec<(&str, &crate::analysis::outputs::StateSpace)> =
         models.iter().map(|(n, m)| (n.as_str(), m)).collect();
     let mut s = export::export(&refs, format, digits)?;
     if !s.ends_with('\n') {
@@ -278,7 +280,7 @@ pub fn tf(args: &TfArgs) -> Result<String> {
 // plot
 
 /// A failed plot command and the exit status it gives: 1 when the plot
-/// could not be drawn or written ([`Error::File`] from [`crate::plot`]), the
+/// could not be drawn or written ([`Error::File`] from [`crate::io::plot`]), the
 /// status of [`exit_status`] otherwise.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlotFailure {
@@ -499,7 +501,7 @@ pub fn plot_target(path: &Path) -> PlotResult<PathBuf> {
     Ok(target)
 }
 
-/// The result of a `crate::plot` call: its [`Error::File`] (the plot could
+/// The result of a `crate::io::plot` call: its [`Error::File`] (the plot could
 /// not be drawn or written) is exit status 1, anything else as usual.
 fn written(r: Result<PathBuf>) -> PlotResult<PathBuf> {
     r.map_err(|e| match e {
@@ -916,7 +918,7 @@ fn plot_sweep_cmd(a: &SweepArgs) -> PlotResult<String> {
     Ok(s)
 }
 
-/// The mode names the crate gives ([`crate::modes`]), normalized.
+/// The mode names the crate gives ([`crate::analysis::modes`]), normalized.
 const KNOWN_MODES: [&str; 12] = [
     "short period",
     "phugoid",

@@ -3,10 +3,10 @@
 //! helpers shared by the CLI and export tests.
 #![allow(dead_code)]
 
-use flightlin::rigid_body::MassProperties;
-use flightlin::stability_derivatives::{
+use flightlin::aero::stability_derivatives::{
     DerivativeAircraft, DerivativeTable, Geometry, Reference, N_ARGUMENTS, N_COEFFICIENTS,
 };
+use flightlin::model::rigid_body::MassProperties;
 use proptest::prelude::*;
 
 /// Number of cases for every property test (the issue asks for >= 256).
@@ -75,7 +75,7 @@ pub fn derivative_table(chessboard: bool, udot: bool) -> impl Strategy<Value = D
         for i in 0..N_COEFFICIENTS {
             for j in 0..N_ARGUMENTS {
                 let allowed = !chessboard || DerivativeTable::chessboard_allows(i, j);
-                let udot_ok = udot || j != flightlin::stability_derivatives::arg::UDOT;
+                let udot_ok = udot || j != flightlin::aero::stability_derivatives::arg::UDOT;
                 if allowed && udot_ok {
                     t.values[(i, j)] = v[i * N_ARGUMENTS + j];
                 }

@@ -1,0 +1,158 @@
+//! The one scalar bound of the crate.
+//!
+//! Every function of the equations of motion is generic over a type `D:
+//! Scalar`. `f64` is a `Scalar`, and so are the dual numbers of `num-dual`
+//! (`Dual64`, `DualSVec64<N>`, `HyperDualVec64<M, N>`, `Dual2Vec64<N>`) and the
+//! crate's own [`crate::model::jet::Jet64`] (built with `num-dual`'s macros), so the
+//! same code gives values, exact first derivatives and exact second
+//! derivatives. This is the only file that names `num-dual`'s bounds (and
+//! `jet` the only one that implements them): when `num-dual` changes its
+//! trait (as 0.15 did, to `DualNum<Primitive = f64>`), only these two files
+//! have to follow.
+//!
+//! Comparisons between dual numbers look only at the real part, so a branch
+//! (a table segment, a `max`, an `abs` at zero) yields a one-sided derivative.
+
+use nalgebra::{SMatrix, SVector};
+use num_dual::{Derivative, DualNum, DualSVec64};
+
+/// A real number or a dual number over `f64`: the scalar of every model
+/// function. Blanket-implemented; nothing to implement by hand.
+pub trait Scalar: DualNum<Primitive = f64> + Copy + nalgebra::Scalar {}
+
+impl<T> Scalar for T where T: DualNum<Primitive = f64> + Copy + nalgebra::Scalar {}
+
+/// Lift an `f64` constant into the scalar `D` (derivative part zero).
+#[inline(always)]
+pub fn lift<D: Scalar>(x: f64) -> D {
+    D::from(x)
+}
+
+/// The real (value) part of a scalar, dropping any derivative part.
+#[inline(always)]
+pub fn re<D: Scalar>(x: D) -> f64 {
+    x.re()
+}
+
+/// `(sin x, cos x)`. For scalars with at most first derivatives (`f64`,
+/// `num-dual`'s `Dual64`/`DualVec`, [`crate::model::jet::Jet`]) the values come
+/// from the pure-Rust `libm` crate (musl's kernels, error below 1 ulp), and
+/// the derivative part is the exact chain rule, `d sin = cos dx`, `d cos =
+/// -sin dx`; scalars with second derivatives take `x.sin_cos()`. The
+/// reason is speed: glibc's `sincos` saves and restores the rounding mode
+/// around every call (`stmxcsr`/`ldmxcsr`), which made it 12 ns against
+/// libm's 5.4 ns on the AMD EPYC (Zen 3) of the seventh session.
+///
+/// At `x` exactly zero (a wings-level bank angle, a zero sideslip) there
+/// is no call at all: `sin 0 = 0` with derivative `cos 0 = 1` times that of
+/// `x`, which is `x` itself, and `cos 0 = 1` with derivative `-sin 0` times
+/// that of `x`, which is `x * (-x_re) + 1` (`-sin(+-0)` is `-+0`: the signs
+/// of the zeros match too).
+#[inline(always)]
+pub fn sin_cos<D: Scalar>(x: D) -> (D, D) {
+    if D::NDERIV <= 1 {
+        let r = x.re();
+        if r == 0.0 {
+            return (x, x * (-r) + 1.0);
+        }
+        let (s, c) = libm::sincos(r);
+        first_order2(x, r, (s, c), c, -s)
+    } else {
+        x.sin_cos()
+    }
+}
+
+/// `atan2(y, x)` (rad, in `[-pi, pi]`), with the value from `libm` for
+/// first-order scalars (see [`sin_cos`]) and the exact derivative `(x dy -
+/// y dx) / (x^2 + y^2)`. At `y = +-0`, `x > 0` it is `y / x` (value `+-0`
+/// with the sign of `y`, derivative `dy / x`). Where that derivative
+/// factor is not finite (`(x, y)` at or within about 1e-154 of the origin,
+/// or a non-finite argument), and for scalars with second derivatives, it
+/// is `y.atan2(x)` itself (`num-dual`'s, whose value stays finite there).
+#[inline(always)]
+pub fn atan2<D: Scalar>(y: D, x: D) -> D {
+    if D::NDERIV <= 1 {
+        let (yr, xr) = (y.re(), x.re());
+        if D::NDERIV == 0 {
+            return D::from(libm::atan2(yr, xr));
+        }
+        if yr == 0.0 && xr > 0.0 && xr.is_finite() {
+            return y * xr.recip();
+        }
+        let inv = (xr * xr + yr * yr).recip();
+        if inv.is_finite() && xr.is_finite() && yr.is_finite() {
+            let a = libm::atan2(yr, xr);
+            // `y - yr`, `x - xr`: value exactly 0, derivative that of y, x
+            return (y - yr) * (xr * inv) - (x - xr) * (yr * inv) + a;
+        }
+    }
+    y.atan2(x)
+}
+
+/// `asin(x)` (rad), with the value from `libm` for first-order scalars (see
+/// [`sin_cos`]) and the exact derivative `dx / sqrt(1 - x^2)`. At `x = +-0`
+/// it is `x` itself (the sign of the zero kept, derivative `dx`). Where
+/// the derivative is not finite (`|x| >= 1`, or not finite), and for
+/// scalars with second derivatives, it is `x.asin()` itself.
+#[inline(always)]
+pub fn asin<D: Scalar>(x: D) -> D {
+    if D::NDERIV <= 1 {
+        let r = x.re();
+        if D::NDERIV == 0 {
+            return D::from(libm::asin(r));
+        }
+        if r == 0.0 {
+            return x;
+        }
+        let d = 1.0 - r * r;
+        if d > 0.0 {
+            return (x - r) * d.sqrt().recip() + libm::asin(r);
+        }
+    }
+    x.asin()
+}
+
+/// Two functions of `x` to first order from their values `f = (f0, g0)`
+/// and derivatives `df`, `dg` at `r = re(x)`: `f0 + df (x - r)`, `g0 + dg
+/// (x - r)` (`x - r` has the value 0 exactly and the derivative part of
+/// `x`); for `f64` (no derivative part) just the values.
+#[inline(always)]
+fn first_order2<D: Scalar>(x: D, r: f64, f: (f64, f64), df: f64, dg: f64) -> (D, D) {
+    if D::NDERIV == 0 {
+        return (D::from(f.0), D::from(f.1));
+    }
+    let dx = x - r;
+    (dx * df + f.0, dx * dg + f.1)
+}
+
+/// Lift a real vector into vector duals with each component its own
+/// derivative direction (the identity seed).
+pub fn seed<const N: usize>(v: &SVector<f64, N>) -> SVector<DualSVec64<N>, N> {
+    SVector::from_fn(|i, _| DualSVec64::from_re(v[i]).derivative(i))
+}
+
+/// Lift a real vector into any scalar with zero derivative part.
+pub fn constant<D: Scalar, const N: usize>(v: &SVector<f64, N>) -> SVector<D, N> {
+    v.map(D::from)
+}
+
+/// The derivative parts of a vector of vector duals as a Jacobian matrix
+/// (row `i`, column `j` = d f_i / d seed_j).
+pub fn jacobian_of<const R: usize, const N: usize>(
+    f: &SVector<DualSVec64<N>, R>,
+) -> SMatrix<f64, R, N> {
+    let mut j = SMatrix::<f64, R, N>::zeros();
+    for i in 0..R {
+        if let Derivative(Some(d)) = &f[i].eps {
+            for k in 0..N {
+                j[(i, k)] = d[k];
+            }
+        }
+    }
+    j
+}
+
+/// The value parts of a vector of scalars.
+pub fn values<D: Scalar, const R: usize>(f: &SVector<D, R>) -> SVector<f64, R> {
+    f.map(|x| x.re())
+}
