@@ -450,7 +450,7 @@ pub const ERRATA: [Erratum; 6] = [
         exact: "-c1 CZ_q - m1 U0/Vref",
         holds_when: "W0 = 0 (stability axes)",
         cause: "the -q U term of (omega x v)_z gives -m U0 dq; U0 = Vref only when W0 = 0",
-        test: "tests/chapter_forms.rs::erratum_e1_k_lon_z_q",
+        test: "tests/all/chapter_forms.rs::erratum_e1_k_lon_z_q",
     },
     Erratum {
         id: "E2",
@@ -459,7 +459,7 @@ pub const ERRATA: [Erratum; 6] = [
         exact: "-b1 CY_r + m1 U0/Vref",
         holds_when: "W0 = 0 (stability axes)",
         cause: "the r U term of (omega x v)_y gives m U0 dr; U0 = Vref only when W0 = 0",
-        test: "tests/chapter_forms.rs::erratum_e2_k_lat_y_r",
+        test: "tests/all/chapter_forms.rs::erratum_e2_k_lat_y_r",
     },
     Erratum {
         id: "E3",
@@ -468,7 +468,7 @@ pub const ERRATA: [Erratum; 6] = [
         exact: "-b1 Cl_r + q0 (Jz - Jy)/(qbar S b)",
         holds_when: "q0 = 0, or b = c",
         cause: "the rolling row is divided by qbar S b, but (2.105c) defines Jy1 with c for the pitching row",
-        test: "tests/chapter_forms.rs::erratum_e3_e4_jy_normalization",
+        test: "tests/all/chapter_forms.rs::erratum_e3_e4_jy_normalization",
     },
     Erratum {
         id: "E4",
@@ -477,7 +477,7 @@ pub const ERRATA: [Erratum; 6] = [
         exact: "-b1 Cn_p + q0 (Jy - Jx)/(qbar S b)",
         holds_when: "q0 = 0, or b = c",
         cause: "the yawing row is divided by qbar S b, but Jy1 is normalized with c",
-        test: "tests/chapter_forms.rs::erratum_e3_e4_jy_normalization",
+        test: "tests/all/chapter_forms.rs::erratum_e3_e4_jy_normalization",
     },
     Erratum {
         id: "E5",
@@ -486,7 +486,7 @@ pub const ERRATA: [Erratum; 6] = [
         exact: "-q0",
         holds_when: "q0 = 0",
         cause: "(2.48) assumes e0' = 0, but at a reference with q0 != 0 the pitch angle changes, theta0' = q0; the dropped term dS321 e0' of (2.47) gives d r / d phi = -cos(phi0) theta0' = -q0",
-        test: "tests/chapter_forms.rs::erratum_e5_kinematic_r_phi",
+        test: "tests/all/chapter_forms.rs::erratum_e5_kinematic_r_phi",
     },
     Erratum {
         id: "E6",
@@ -495,7 +495,7 @@ pub const ERRATA: [Erratum; 6] = [
         exact: "(m1 - c1 CX_udot, -c1 CZ_udot, -c1 Cm_udot, 0)",
         holds_when: "CX_udot = CZ_udot = Cm_udot = 0 (the chessboard of (2.88))",
         cause: "(2.88) sets the udot column to zero; a model whose coefficients depend on U' (e.g. through alpha-dot when W0 != 0) has these terms",
-        test: "tests/chapter_forms.rs::erratum_e6_udot_column",
+        test: "tests/all/chapter_forms.rs::erratum_e6_udot_column",
     },
 ];
 

@@ -8,7 +8,7 @@
 //! to 9 are those of (2.36) ([`crate::model::equations::residual_with`]) with `rho =
 //! rho_ISA(-down)`. The 9-state model stays the default; its rows and
 //! columns are the upper-left blocks of this one at the same point (test
-//! `tests/position.rs`). The density's derivative is one-sided at the
+//! `tests/all/position.rs`). The density's derivative is one-sided at the
 //! tropopause (11 km).
 
 use crate::aero::buildup::NonlinearAircraft;

@@ -11,7 +11,7 @@
 //! Where an elementary function's slope is not finite (`sqrt` at 0, say),
 //! the chain rule keeps a zero partial zero (not `0 * inf = NaN`), so a
 //! constant has zero derivatives there as a `num-dual` constant has none
-//! (`tests/jet_constants.rs`; see `Jet::chain_rule` for the one case where
+//! (`tests/all/jet_constants.rs`; see `Jet::chain_rule` for the one case where
 //! this differs from `DualSVec64`).
 //!
 //! The type is built with `num-dual`'s own exported macros
@@ -22,7 +22,7 @@
 //! written once. (The hot paths take `sin_cos`, `atan2` and `asin` through
 //! [`crate::model::scalar`], which computes the values with the `libm` crate and
 //! the same derivatives for every first-order scalar, jets included.) Tested equal to `DualSVec64` operation by operation and on
-//! whole linearizations (`tests/jet.rs`).
+//! whole linearizations (`tests/all/jet.rs`).
 //!
 //! As with every `num-dual` type, `%` (`Rem`) is not defined for dual
 //! numbers (the macro panics); no model function uses it.

@@ -5,7 +5,7 @@
 //! values are exit status 2 naming the option, and a plot that cannot be
 //! written is exit status 1 and leaves no file.
 
-mod common;
+use crate::common;
 use flightlin::io::export::{parse_csv, parse_markdown, parse_matlab, parse_python, ParsedMatrix};
 use nalgebra::DMatrix;
 use std::collections::BTreeMap;

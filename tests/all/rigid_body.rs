@@ -8,7 +8,7 @@
 //! energy `2T = m |v_P + omega x r_PG|^2 + omega . J_G omega` for the mass
 //! matrix, and nalgebra's cross product for the south-west operator.
 
-mod common;
+use crate::common;
 
 use common::{mass_properties, CASES};
 use flightlin::model::rigid_body::{

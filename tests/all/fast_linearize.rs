@@ -1,7 +1,7 @@
 //! The one-pass, block-inverted linearization used by sweeps and benchmarks
 //! equals the plain three-pass dual-number linearization.
 
-mod common;
+use crate::common;
 
 use common::{aircraft_with, derivative_table, general_reference, max_rel_diff, CASES};
 use flightlin::analysis::linearize::{linearize_aircraft, linearize_rigid_fast};

@@ -6,7 +6,7 @@
 //! `M B - U = 0`, and a singular `M` or an Euler singularity is a typed
 //! error.
 
-mod common;
+use crate::common;
 
 use common::{aircraft_with, derivative_table, general_reference, symmetric_reference, CASES};
 use flightlin::aero::stability_derivatives::{

@@ -7,7 +7,7 @@
 //! x_N`), and the gravity Jacobian by central differences of the gravity
 //! force.
 
-mod common;
+use crate::common;
 
 use common::CASES;
 use flightlin::model::gravity::{gravity_body, gravity_jacobian};

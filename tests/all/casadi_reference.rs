@@ -35,7 +35,7 @@ fn rel(a: &DMatrix<f64>, b: &DMatrix<f64>) -> f64 {
 
 #[test]
 fn w1_linearization_equals_casadis_symbolic_one() {
-    let text = include_str!("data/casadi_w1_trainer.json");
+    let text = include_str!("../data/casadi_w1_trainer.json");
     let v: serde_json::Value = serde_json::from_str(text).unwrap();
     let x: Vec<f64> = serde_json::from_value(v["x"].clone()).unwrap();
     let u: Vec<f64> = serde_json::from_value(v["u"].clone()).unwrap();

@@ -7,7 +7,7 @@
 //! absent derivative (`None`), or a present zero partial, meets a
 //! non-finite slope (the jet keeps a zero partial zero there).
 
-mod common;
+use crate::common;
 
 use flightlin::analysis::linearize::{jacobian_of as dual_jacobian, seed as dual_seed};
 use flightlin::analysis::trim::{trim, FlightCondition, TrimOptions};

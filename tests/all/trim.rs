@@ -2,7 +2,7 @@
 //! of turns and pull-ups, failures as typed errors, the trim Jacobian and
 //! the trim tangent against finite differences.
 //!
-//! Run with `cargo test --release --test trim`.
+//! Run with `cargo test --release --test all trim::`.
 
 use flightlin::aero::buildup::{BuildUp, ControlLimits, ModelChecks, NonlinearAircraft};
 use flightlin::aero::stability_derivatives::Geometry;

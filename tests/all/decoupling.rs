@@ -40,7 +40,7 @@
 //! K[kin_r][theta] = -sin(th0) cos(phi0) psi0'     M[kin_r][theta] = -sin(phi0)
 //! ```
 
-mod common;
+use crate::common;
 
 use common::{aircraft_with, derivative_table, general_reference, symmetric_reference, CASES};
 use flightlin::aero::stability_derivatives::{

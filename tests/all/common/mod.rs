@@ -1,5 +1,5 @@
 //! Shared proptest strategies: random aircraft, references and derivative
-//! tables, used by every property-test file (`mod common;`), and small
+//! tables, used by every property-test module (`use crate::common;`), and small
 //! helpers shared by the CLI and export tests.
 #![allow(dead_code)]
 

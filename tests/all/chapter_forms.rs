@@ -6,7 +6,7 @@
 //! rho, S, b, c, Vref, alpha, q0, Jy), independently of the crate's
 //! `chapter::Groups`.
 
-mod common;
+use crate::common;
 
 use common::{
     aircraft_with, derivative_table, max_rel_diff, stability_axes_reference, symmetric_reference,

@@ -7,7 +7,7 @@ use serde_json::Value;
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
-const NAVION_TOML: &str = include_str!("../aircraft/navion.toml");
+const NAVION_TOML: &str = include_str!("../../aircraft/navion.toml");
 
 fn flightlin(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_flightlin"))

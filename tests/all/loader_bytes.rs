@@ -12,11 +12,11 @@ use flightlin::io::verify;
 use flightlin::Error;
 use proptest::prelude::*;
 
-const NAVION_TOML: &str = include_str!("../aircraft/navion.toml");
-const NAVION_JSON: &str = include_str!("../aircraft/navion.json");
-const TRAINER: &str = include_str!("../aircraft/trainer.toml");
-const HAND_LON: &str = include_str!("../hand/chapter_longitudinal.toml");
-const HAND_LAT: &str = include_str!("../hand/chapter_lateral.toml");
+const NAVION_TOML: &str = include_str!("../../aircraft/navion.toml");
+const NAVION_JSON: &str = include_str!("../../aircraft/navion.json");
+const TRAINER: &str = include_str!("../../aircraft/trainer.toml");
+const HAND_LON: &str = include_str!("../../hand/chapter_longitudinal.toml");
+const HAND_LAT: &str = include_str!("../../hand/chapter_lateral.toml");
 
 const LABEL: &str = "mutated.toml";
 

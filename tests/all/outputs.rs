@@ -3,7 +3,7 @@
 //! nonlinear residual), against hand formulas at a level reference, and
 //! against kinematic identities that hold at any reference.
 
-mod common;
+use crate::common;
 
 use common::{aircraft_with, derivative_table, general_reference, symmetric_reference, CASES};
 use flightlin::aero::stability_derivatives::{arg, coef, DerivativeAircraft, LinearAero};

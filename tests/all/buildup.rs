@@ -3,9 +3,9 @@
 //! differences, tables, the aircraft-file reader and its errors.
 
 use flightlin::aero::buildup::*;
-use flightlin::io::aircraft_file::buildup::{load, parse, parse_monomial};
 use flightlin::analysis::linearize::{jacobian_of, seed, values};
 use flightlin::analysis::trim::{trim, FlightCondition, TrimOptions};
+use flightlin::io::aircraft_file::buildup::{load, parse, parse_monomial};
 use flightlin::model::aerodynamics::{AeroModel, AirData};
 use flightlin::model::atmosphere;
 use flightlin::model::scalar::Scalar;

@@ -12,8 +12,8 @@ use flightlin::model::equations::{row, state};
 use flightlin::Error;
 use nalgebra::SVector;
 
-const NAVION_TOML: &str = include_str!("../aircraft/navion.toml");
-const NAVION_JSON: &str = include_str!("../aircraft/navion.json");
+const NAVION_TOML: &str = include_str!("../../aircraft/navion.toml");
+const NAVION_JSON: &str = include_str!("../../aircraft/navion.json");
 const LABEL: &str = "test/navion.toml";
 
 fn manifest_path(rel: &str) -> std::path::PathBuf {
@@ -551,7 +551,7 @@ fn file_errors_name_the_path() {
 /// The README's example aircraft file loads (the README example as a test).
 #[test]
 fn readme_example_file_loads() {
-    let readme = include_str!("../README.md");
+    let readme = include_str!("../../README.md");
     let start = readme
         .find("```toml\n")
         .expect("a toml block in the README")

@@ -1,7 +1,7 @@
 //! Eigenvalue sensitivities by hyper-dual numbers against central finite
 //! differences of the eigenvalues (a second, independent method).
 
-mod common;
+use crate::common;
 
 use common::{aircraft_with, derivative_table, symmetric_reference};
 use flightlin::aero::stability_derivatives::DerivativeAircraft;

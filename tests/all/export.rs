@@ -5,7 +5,7 @@
 //! installed (checked at run time; skipped with a note otherwise), and the
 //! matrices and names the `ss` objects hold are compared bit for bit.
 
-mod common;
+use crate::common;
 use flightlin::analysis::chapter::{project_lateral, project_longitudinal, ChapterScaling};
 use flightlin::analysis::linearize::linearize_aircraft;
 use flightlin::analysis::outputs::{derivative_aircraft_model, Output, StateSpace};

@@ -23,10 +23,10 @@ use flightlin::Error;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-const NAVION_TOML: &str = include_str!("../aircraft/navion.toml");
-const NAVION_JSON: &str = include_str!("../aircraft/navion.json");
-const TRAINER: &str = include_str!("../aircraft/trainer.toml");
-const HAND_LON: &str = include_str!("../hand/chapter_longitudinal.toml");
+const NAVION_TOML: &str = include_str!("../../aircraft/navion.toml");
+const NAVION_JSON: &str = include_str!("../../aircraft/navion.json");
+const TRAINER: &str = include_str!("../../aircraft/trainer.toml");
+const HAND_LON: &str = include_str!("../../hand/chapter_longitudinal.toml");
 
 // ---------------------------------------------------------------------------
 // Building the bad files.

@@ -3,7 +3,7 @@
 //! the stability axes zero `W_s0`, and the `(Va, alpha, beta)` Jacobian is
 //! the analytic one and inverts the outputs `Va`, `alpha`, `beta`.
 
-mod common;
+use crate::common;
 
 use common::{aircraft_with, derivative_table, general_reference, symmetric_reference, CASES};
 use flightlin::aero::stability_derivatives::DerivativeAircraft;

@@ -3,7 +3,7 @@
 //! determinant identity), and the structure of the aircraft's `q/de`,
 //! `theta/de`, `phi/da`, `psi/dr`.
 
-mod common;
+use crate::common;
 
 use common::{aircraft_with, derivative_table, symmetric_reference, CASES};
 use flightlin::aero::stability_derivatives::DerivativeAircraft;

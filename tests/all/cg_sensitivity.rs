@@ -16,7 +16,7 @@
 //! 3. symmetry: `dy` only couples, so its first-order effect on the decoupled
 //!    eigenvalues is zero.
 
-mod common;
+use crate::common;
 
 use flightlin::aero::stability_derivatives::{arg, coef, DerivativeAircraft, LinearAero};
 use flightlin::analysis::chapter::ChapterScaling;
