@@ -96,7 +96,7 @@ fn model_header(out: &mut String, comment: &str, name: &str, ss: &StateSpace) {
 /// `NAME_C`, `NAME_D` (lossless literals) and `NAME = ss(NAME_A, NAME_B,
 /// NAME_C, NAME_D, 'StateName', {...}, 'InputName', {...}, 'OutputName',
 /// {...})`; under Octave it loads the `control` package first. Checked by
-/// running it in GNU Octave 7.3 with `control` 3.4.0 (`tests/export.rs`:
+/// running it in GNU Octave 7.3 with `control` 3.4.0 (`tests/all/export.rs`:
 /// names and every matrix of the `ss` objects round-trip bit for bit).
 pub fn to_matlab(models: &[(&str, &StateSpace)]) -> Result<String> {
     check_models(models)?;
