@@ -1,0 +1,63 @@
+//! The nonlinear aircraft the trim solver works on: mass, geometry, a model
+//! of the actions, control limits and gravity; the rigid aircraft of (2.36)
+//! at a given air density.
+
+use super::checks::ControlLimits;
+use crate::aero::stability_derivatives::Geometry;
+use crate::error::{Error, Result};
+use crate::model::aerodynamics::AeroModel;
+use crate::model::atmosphere;
+use crate::model::equations::RigidAircraft;
+use crate::model::rigid_body::MassProperties;
+
+/// A nonlinear aircraft: mass properties, geometry, a model of the
+/// aerodynamic and propulsive actions, control limits and gravity. It
+/// becomes the rigid aircraft of (2.36) at a given air density.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NonlinearAircraft<A> {
+    /// A name, for outputs.
+    pub name: String,
+    /// Mass and inertia at G, body axes (2.24).
+    pub mass: MassProperties,
+    /// Reference geometry (for the build-up model, the same as its own).
+    pub geometry: Geometry,
+    /// The model of the aerodynamic and propulsive actions.
+    pub aero: A,
+    /// Control limits.
+    pub limits: ControlLimits,
+    /// Gravitational acceleration `g` (m/s^2).
+    pub g: f64,
+}
+
+impl<A: AeroModel> NonlinearAircraft<A> {
+    /// The rigid aircraft (2.36) at air density `rho` (kg/m^3), borrowing
+    /// the model.
+    pub fn at_density(&self, rho: f64) -> RigidAircraft<&A> {
+        RigidAircraft {
+            mass: self.mass,
+            g: self.g,
+            rho,
+            aero: &self.aero,
+        }
+    }
+
+    /// The rigid aircraft at the ISA density of altitude `h` (m); an
+    /// altitude outside `[0, 20000]` m is [`Error::OutOfRange`].
+    pub fn at_altitude(&self, h: f64) -> Result<RigidAircraft<&A>> {
+        Ok(self.at_density(atmosphere::density_checked(h)?))
+    }
+
+    /// Validate mass, geometry, limits and `g`.
+    pub fn validate(&self) -> Result<()> {
+        self.mass.validate()?;
+        self.geometry.validate()?;
+        self.limits.validate()?;
+        if !(self.g.is_finite() && self.g >= 0.0) {
+            return Err(Error::InvalidParameter {
+                field: "g".into(),
+                reason: format!("must be finite and non-negative, got {} m/s^2", self.g),
+            });
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,215 @@
+//! Checks at a (trimmed) point: a model's domain and one-sided derivatives
+//! ([`ModelChecks`]), the build-up's air data ([`check_air_data`],
+//! [`MIN_AIRSPEED`]) and the limits of the controls ([`ControlLimits`]).
+
+use super::BuildUp;
+use crate::error::{Error, Result};
+use crate::model::aerodynamics::{AirData, N_CONTROLS};
+use crate::model::equations::InputVector;
+use nalgebra::Vector3;
+
+/// Checks of a model's domain at a (trimmed) point, and the list of its
+/// one-sided derivatives there. Both have default bodies (no checks, no
+/// kinks), so a user model needs only `impl ModelChecks for MyModel {}`.
+pub trait ModelChecks {
+    /// `Ok` when the point lies where the model is defined; otherwise the
+    /// typed error ([`Error::OutOfRange`]) naming the quantity.
+    fn check_domain(&self, air: &AirData<f64>) -> Result<()> {
+        let _ = air;
+        Ok(())
+    }
+
+    /// Human-readable notes on the derivatives that are one-sided at this
+    /// point (table breakpoints, kinks, clamped arguments).
+    fn one_sided(&self, air: &AirData<f64>) -> Vec<String> {
+        let _ = air;
+        Vec::new()
+    }
+
+    /// `Ok` when the model can be trimmed and linearized at this airspeed
+    /// (m/s); otherwise [`Error::OutOfRange`] naming the airspeed. For a
+    /// check before a solve (the domain of the final point is
+    /// [`ModelChecks::check_domain`]).
+    fn check_airspeed(&self, airspeed: f64) -> Result<()> {
+        let _ = airspeed;
+        Ok(())
+    }
+}
+
+impl<T: ModelChecks> ModelChecks for &T {
+    fn check_domain(&self, air: &AirData<f64>) -> Result<()> {
+        (**self).check_domain(air)
+    }
+    fn one_sided(&self, air: &AirData<f64>) -> Vec<String> {
+        (**self).one_sided(air)
+    }
+    fn check_airspeed(&self, airspeed: f64) -> Result<()> {
+        (**self).check_airspeed(airspeed)
+    }
+}
+
+/// The lowest airspeed (m/s) at which the build-up's air data are used:
+/// below it, or at `U = W = 0`, [`check_air_data`] refuses the point.
+pub const MIN_AIRSPEED: f64 = 1e-3;
+
+/// Check that the build-up's air data have derivatives at the body velocity
+/// `v = (U, V, W)` (m/s, body axes): `V_a = |v| = sqrt(U^2 + V^2 + W^2)`
+/// and `alpha = atan2(W, U)` have none at `V_a = 0`, nor `alpha` and
+/// `beta = asin(V / V_a)` at `U = W = 0`, and the nondimensional rates
+/// `p b / (2 V_a)` blow up as `V_a -> 0`. [`Error::OutOfRange`] naming the
+/// airspeed (`V_a < MIN_AIRSPEED` or not finite) or alpha (`U = W = 0`);
+/// linearizing or trimming there would put NaN or inf in the matrices.
+pub fn check_air_data(v: &Vector3<f64>) -> Result<()> {
+    let (u, vs, w) = (v[0], v[1], v[2]);
+    let uw2 = u * u + w * w;
+    let va = (uw2 + vs * vs).sqrt();
+    if !(va.is_finite() && va >= MIN_AIRSPEED) {
+        return Err(Error::OutOfRange {
+            field: "airspeed".into(),
+            value: va,
+            reason: format!(
+                "the build-up model needs an airspeed of at least {MIN_AIRSPEED} m/s: at V_a = 0 \
+                 sqrt(U^2 + V^2 + W^2) and atan2(W, U) have no derivative, and the nondimensional \
+                 rates p b / (2 V_a) are unbounded near it"
+            ),
+        });
+    }
+    if !(uw2 > 0.0 && (1.0 / uw2).is_finite()) {
+        return Err(Error::OutOfRange {
+            field: "U^2 + W^2 (alpha)".into(),
+            value: uw2,
+            reason: format!(
+                "U = W = 0 at airspeed {va} m/s (pure sideslip): alpha = atan2(W, U) and \
+                 beta = asin(V / V_a) have no derivative there"
+            ),
+        });
+    }
+    Ok(())
+}
+
+impl ModelChecks for BuildUp {
+    /// At least [`MIN_AIRSPEED`], finite.
+    fn check_airspeed(&self, airspeed: f64) -> Result<()> {
+        // a negative airspeed is refused as such, not as its magnitude
+        check_air_data(&Vector3::new(airspeed.max(0.0), 0.0, 0.0)).map_err(|e| match e {
+            Error::OutOfRange { field, reason, .. } => Error::OutOfRange {
+                field,
+                value: airspeed,
+                reason,
+            },
+            e => e,
+        })
+    }
+
+    fn check_domain(&self, air: &AirData<f64>) -> Result<()> {
+        check_air_data(&air.v)?;
+        if !self.has_tables() {
+            return Ok(());
+        }
+        let st = self.state(air);
+        for t in self.all_tables() {
+            t.check(&st.values)?;
+        }
+        Ok(())
+    }
+
+    fn one_sided(&self, air: &AirData<f64>) -> Vec<String> {
+        if !self.has_tables() {
+            return Vec::new();
+        }
+        let st = self.state(air);
+        let mut out = Vec::new();
+        for t in self.all_tables() {
+            t.one_sided(&st.values, &mut out);
+        }
+        out
+    }
+}
+
+impl ModelChecks for crate::aero::stability_derivatives::LinearAero {}
+
+/// Limits of the controls `(dT, de, da, dr)`: throttle (0..1) and
+/// deflections (rad).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ControlLimits {
+    /// Lower limits, in the order of [`crate::model::equations::input::NAMES`].
+    pub lower: [f64; N_CONTROLS],
+    /// Upper limits.
+    pub upper: [f64; N_CONTROLS],
+}
+
+impl Default for ControlLimits {
+    /// `dT` in `[0, 1]`, the surfaces unlimited.
+    fn default() -> Self {
+        Self {
+            lower: [0.0, f64::NEG_INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY],
+            upper: [1.0, f64::INFINITY, f64::INFINITY, f64::INFINITY],
+        }
+    }
+}
+
+impl ControlLimits {
+    /// Build and validate (`lower <= upper`, no NaN).
+    pub fn new(lower: [f64; N_CONTROLS], upper: [f64; N_CONTROLS]) -> Result<Self> {
+        let l = Self { lower, upper };
+        l.validate()?;
+        Ok(l)
+    }
+
+    /// Validate: no NaN, `lower <= upper`.
+    pub fn validate(&self) -> Result<()> {
+        for i in 0..N_CONTROLS {
+            if !self.lower[i].le(&self.upper[i]) {
+                return Err(Error::InvalidParameter {
+                    field: crate::model::equations::input::NAMES[i].into(),
+                    reason: format!(
+                        "control limits must satisfy lower <= upper, got [{}, {}]",
+                        self.lower[i], self.upper[i]
+                    ),
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// [`Error::OutOfRange`] naming the first control beyond its limits.
+    pub fn check(&self, u: &InputVector<f64>) -> Result<()> {
+        for i in 0..N_CONTROLS {
+            if !(self.lower[i] <= u[i] && u[i] <= self.upper[i]) {
+                let name = crate::model::equations::input::NAMES[i];
+                let unit = if i == 0 { "" } else { " rad" };
+                let hint = match (i, u[i] > self.upper[i]) {
+                    (0, true) => ": more thrust than available (beyond the maximum thrust, or below the minimum speed)",
+                    (0, false) => ": less than idle thrust (a descent too steep for this speed)",
+                    (1, _) => ": the elevator cannot balance the pitching moment (speed or load factor out of reach)",
+                    _ => ": the lateral controls cannot balance this condition",
+                };
+                return Err(Error::OutOfRange {
+                    field: name.into(),
+                    value: u[i],
+                    reason: format!(
+                        "the trim needs {name} = {}{unit}, beyond its limits [{}, {}]{unit}{hint}",
+                        u[i], self.lower[i], self.upper[i]
+                    ),
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// For each control, whether it sits at a limit (within `1e-12` of the
+    /// range, or `1e-12` absolute for an unbounded one).
+    pub fn at_limit(&self, u: &InputVector<f64>) -> [bool; N_CONTROLS] {
+        let mut out = [false; N_CONTROLS];
+        for i in 0..N_CONTROLS {
+            let span = self.upper[i] - self.lower[i];
+            let tol = if span.is_finite() {
+                1e-12 * span.max(1.0)
+            } else {
+                1e-12
+            };
+            out[i] = (u[i] - self.lower[i]).abs() <= tol || (u[i] - self.upper[i]).abs() <= tol;
+        }
+        out
+    }
+}
