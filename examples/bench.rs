@@ -11,10 +11,13 @@
 //!   derivation (`linearize::state_space_explicit`);
 //! * `residual_ns`: one `f64` evaluation of the residual, the floor.
 //!
-//! `cargo run --release --example bench -- --json` prints one JSON object
+//! `cargo run --profile perf --example bench -- --json` prints one JSON object
 //! on stdout; without `--json` a readable table. `--quick` runs a few
 //! repetitions on a 10 x 10 grid (for CI: it checks that the benchmark runs,
-//! it does not judge times). Times are medians over batches.
+//! it does not judge times). Times are medians over batches. The figures of
+//! the README are measured in the `perf` profile (`Cargo.toml`: one code
+//! generation unit, fat link-time optimisation); CI runs the quick mode in
+//! the release profile its tests were built in.
 //! `--profile W1|W2|W3|W4` runs one workload in a loop for 5 s (for a
 //! profiler), `--profile W2 --calls N` exactly N times (for instruction
 //! counts).
