@@ -1,4 +1,4 @@
-//! Criterion benchmark of workloads W1 to W4 of `shared/bench/README.md` on
+//! Criterion benchmark of workloads W1 to W4 of `benches/README.md` on
 //! the `trainer` aircraft (`cargo bench`). `examples/bench.rs` gives the
 //! same figures as one JSON object.
 

@@ -2,7 +2,7 @@
  *
  * Links against the C code that peer.py generates with CasADi
  * (peer_gen.c/.h: w1a, w1b, trim2, trim3) and times the bench workloads
- * W1-W4 of shared/bench/README.md:
+ * W1-W4 of benches/README.md:
  *
  *   W1  linearization at the W2 trim: (a) w1a returns M, K, U, A, B (A and B
  *       from CasADi's symbolic solve), (b) w1b returns M, K, U and A, B come
@@ -23,7 +23,7 @@
  * from AC_FILE (one "name value" a line, in the order of the `ac` vector,
  * written by peer.py) into a volatile array, then once into the array that
  * every call receives. Prints one JSON object on stdout. Exits nonzero if a trim differs from the
- * cross-check values of the bench README by more than 1e-9.
+ * cross-check values of benches/README.md by more than 1e-9.
  *
  * Timing: clock_gettime(CLOCK_MONOTONIC); each figure is the median over 21
  * batches (full) of n calls, n doubled until one batch lasts >= 5 ms. The
@@ -512,7 +512,7 @@ static double max_rel_diff(const double *a, const double *b, int n) {
     return scale > 0 ? d / scale : d;
 }
 
-/* cross-check values (shared/bench/README.md, three tools agreeing to 1e-13) */
+/* cross-check values (benches/README.md, three tools agreeing to 1e-13) */
 static const double W2_REF[3] = {1.532827555808268e-02, 2.736584991925854e-02,
                                  4.710302326921375e-01}; /* alpha, de, dT */
 static const double W3_REF[8] = {2.847769262239486e-02,  -1.593151248323710e-02,

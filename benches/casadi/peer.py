@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""CasADi peer benchmark of the bench workloads W1-W4 (shared/bench/README.md).
+"""CasADi peer benchmark of the bench workloads W1-W4 (benches/README.md).
 
 Builds the `trainer` model in CasADi SX from the repo's aircraft file,
 generates C code for the W1 linearization and the W2/W3 trim residuals with
@@ -33,7 +33,7 @@ DEFAULT_AIRCRAFT = Path(__file__).resolve().parents[2] / "aircraft" / "trainer.t
 # -ffast-math must not be used (it would change the arithmetic)
 CFLAGS = ["-O3", "-march=native"]
 
-# the bench conditions (shared/bench/README.md)
+# the bench conditions (benches/README.md)
 W_AIRSPEED = 60.0  # m/s
 W_ALTITUDE = 1000.0  # m
 W3_TURN_RATE = 0.1  # rad/s

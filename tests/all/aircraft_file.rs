@@ -548,20 +548,145 @@ fn file_errors_name_the_path() {
     }
 }
 
-/// The README's example aircraft file loads (the README example as a test).
+/// The guide's example aircraft file loads (the README example as a test:
+/// the minimal file of `docs/aircraft-files.md`, linked from the README).
 #[test]
 fn readme_example_file_loads() {
-    let readme = include_str!("../../README.md");
-    let start = readme
+    let guide = include_str!("../../docs/aircraft-files.md");
+    let start = guide
         .find("```toml\n")
-        .expect("a toml block in the README")
+        .expect("a toml block in docs/aircraft-files.md")
         + 8;
-    let len = readme[start..].find("```").expect("closed block");
-    let ac = aircraft_file::parse(&readme[start..start + len], FileFormat::Toml, "README.md")
-        .expect("the README example loads");
+    let len = guide[start..].find("```").expect("closed block");
+    let ac = aircraft_file::parse(
+        &guide[start..start + len],
+        FileFormat::Toml,
+        "docs/aircraft-files.md",
+    )
+    .expect("the guide's example loads");
     assert_eq!(ac.name, "example");
     assert!((ac.reference.theta - 2.0 * std::f64::consts::PI / 180.0).abs() < 1e-15);
     assert_eq!(ac.derivatives.get("Cm_q"), Some(-12.0));
+}
+
+/// The command examples of the README and the guide run as printed: every
+/// `flightlin ...` line of a ```sh block exits with status 0 and prints
+/// something (an output path `-o PATH` or `> PATH` goes to a temporary
+/// directory), and every `$ flightlin ...` example of a ```text block, and
+/// the README's excerpt of `cargo run --release` (the command `flightlin`
+/// with no arguments), prints each line shown (those other than `...`).
+#[test]
+fn guide_command_examples_run() {
+    let pages = [
+        ("README.md", include_str!("../../README.md")),
+        ("docs/commands.md", include_str!("../../docs/commands.md")),
+        ("docs/exports.md", include_str!("../../docs/exports.md")),
+        (
+            "docs/aircraft-files.md",
+            include_str!("../../docs/aircraft-files.md"),
+        ),
+        ("docs/library.md", include_str!("../../docs/library.md")),
+    ];
+    // Shell words, with double quotes grouping ("dutch roll").
+    fn words(line: &str) -> Vec<String> {
+        let (mut out, mut cur, mut quoted, mut any) = (Vec::new(), String::new(), false, false);
+        for ch in line.chars() {
+            match ch {
+                '"' => {
+                    quoted = !quoted;
+                    any = true;
+                }
+                c if c.is_whitespace() && !quoted => {
+                    if any {
+                        out.push(std::mem::take(&mut cur));
+                        any = false;
+                    }
+                }
+                c => {
+                    cur.push(c);
+                    any = true;
+                }
+            }
+        }
+        if any {
+            out.push(cur);
+        }
+        out
+    }
+    let dir = std::env::temp_dir().join(format!("flightlin-guide-examples-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let run = |page: &str, line: &str| -> String {
+        let mut args = words(line);
+        assert_eq!(args.remove(0), "flightlin", "{page}: {line}");
+        if let Some(i) = args.iter().position(|a| a == ">") {
+            args.truncate(i);
+        }
+        if let Some(i) = args.iter().position(|a| a == "-o") {
+            let name = std::path::Path::new(&args[i + 1])
+                .file_name()
+                .unwrap()
+                .to_owned();
+            args[i + 1] = dir.join(name).to_string_lossy().into_owned();
+        }
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_flightlin"))
+            .args(&args)
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .output()
+            .expect("the binary runs");
+        let out = String::from_utf8_lossy(&o.stdout).into_owned();
+        assert_eq!(
+            o.status.code(),
+            Some(0),
+            "{page}: `{line}` failed: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        assert!(!out.trim().is_empty(), "{page}: `{line}` printed nothing");
+        out
+    };
+    let mut checked = 0;
+    for (page, text) in pages {
+        let mut lines = text.lines();
+        while let Some(line) = lines.next() {
+            let kind = match line {
+                "```sh" => "sh",
+                "```text" => "text",
+                _ => continue,
+            };
+            let block: Vec<&str> = lines.by_ref().take_while(|l| *l != "```").collect();
+            if kind == "sh" {
+                for cmd in block.iter().filter(|l| l.starts_with("flightlin ")) {
+                    run(page, cmd);
+                    checked += 1;
+                }
+                continue;
+            }
+            // A text block: `$ flightlin ...` followed by its output, or the
+            // README's excerpt of the default report.
+            let (cmd, shown) = match block.first() {
+                Some(first) if first.starts_with("$ flightlin") => {
+                    (first[2..].to_string(), &block[1..])
+                }
+                Some(first) if page == "README.md" && first.starts_with("Default aircraft") => {
+                    ("flightlin".to_string(), &block[..])
+                }
+                _ => continue,
+            };
+            let out = run(page, &cmd);
+            let printed: Vec<&str> = out.lines().map(str::trim_end).collect();
+            for want in shown.iter().map(|l| l.trim_end()) {
+                if want.trim() == "..." || want.is_empty() {
+                    continue;
+                }
+                assert!(
+                    printed.contains(&want),
+                    "{page}: `{cmd}` does not print the line {want:?}; it prints:\n{out}"
+                );
+            }
+            checked += 1;
+        }
+    }
+    std::fs::remove_dir_all(&dir).ok();
+    assert!(checked >= 8, "only {checked} examples found");
 }
 
 #[test]
