@@ -573,8 +573,8 @@ fn readme_example_file_loads() {
 /// `flightlin ...` line of a ```sh block exits with status 0 and prints
 /// something (an output path `-o PATH` or `> PATH` goes to a temporary
 /// directory), and every `$ flightlin ...` example of a ```text block, and
-/// the README's excerpt of `cargo run --release` (the command `flightlin`
-/// with no arguments), prints each line shown (those other than `...`).
+/// each excerpt of `cargo run --release` (the command `flightlin` with no
+/// arguments), prints each line shown (those other than `...`).
 #[test]
 fn guide_command_examples_run() {
     let pages = [
@@ -660,13 +660,13 @@ fn guide_command_examples_run() {
                 }
                 continue;
             }
-            // A text block: `$ flightlin ...` followed by its output, or the
-            // README's excerpt of the default report.
+            // A text block: `$ flightlin ...` followed by its output, or an
+            // excerpt of the default report (README, docs/commands.md).
             let (cmd, shown) = match block.first() {
                 Some(first) if first.starts_with("$ flightlin") => {
                     (first[2..].to_string(), &block[1..])
                 }
-                Some(first) if page == "README.md" && first.starts_with("Default aircraft") => {
+                Some(first) if first.starts_with("Default aircraft") => {
                     ("flightlin".to_string(), &block[..])
                 }
                 _ => continue,
