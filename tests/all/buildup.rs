@@ -298,22 +298,80 @@ fn check_jacobian(m: &BuildUp, x: &SVector<f64, 14>) -> std::result::Result<(), 
     let f0 = values(&fd_);
     prop_assert!((f0 - actions_vec(m, x)).norm() <= 1e-12 * (1.0 + f0.norm()));
     for k in 0..14 {
-        let h = 1e-6 * (1.0 + x[k].abs());
-        let (mut xp, mut xm) = (*x, *x);
-        xp[k] += h;
-        xm[k] -= h;
-        let d = (actions_vec(m, &xp) - actions_vec(m, &xm)) / (2.0 * h);
+        // central differences of step 1e-4 (relative): truncation error
+        // about h^2 f'''/6, and a rounding error eps |terms| / h small even
+        // where an output is a small difference of large terms (a yawing
+        // moment of 40 N m from terms of 1e4 N m, where a step of 1e-6 left
+        // a rounding error of 1e-6 relative)
+        let h = 1e-4 * (1.0 + x[k].abs());
+        let at = |t: f64| {
+            let mut xt = *x;
+            xt[k] += t * h;
+            actions_vec(m, &xt)
+        };
+        let (fp, fm) = (at(1.0), at(-1.0));
+        let d = (fp - fm) / (2.0 * h);
         for i in 0..6 {
             let scale = 1.0 + j[(i, k)].abs() + f0[i].abs() * 1e-3;
+            if (d[i] - j[(i, k)]).abs() <= 1e-6 * scale {
+                continue;
+            }
+            // A central difference that disagrees is allowed only across a
+            // kink (a table breakpoint or clamp edge within the step, such as
+            // alpha = 0 at W = 0 of the rich model's tables): the exact
+            // derivative is one-sided there (the crate's documented rule for
+            // branches), so it must equal the second-order one-sided
+            // difference of one side, and the two sides must differ by more
+            // than their error (a kink, not an inaccurate derivative).
+            let (fp2, fm2) = (at(2.0)[i], at(-2.0)[i]);
+            let forward = (-3.0 * f0[i] + 4.0 * fp[i] - fp2) / (2.0 * h);
+            let backward = (3.0 * f0[i] - 4.0 * fm[i] + fm2) / (2.0 * h);
+            let kink = (forward - backward).abs() > 2e-6 * scale;
+            let one_sided = (forward - j[(i, k)])
+                .abs()
+                .min((backward - j[(i, k)]).abs())
+                <= 1e-6 * scale;
             prop_assert!(
-                (d[i] - j[(i, k)]).abs() <= 1e-6 * scale,
-                "d f{i} / d x{k}: exact {:e}, fd {:e}",
+                kink && one_sided,
+                "d f{i} / d x{k}: exact {:e}, central fd {:e}, forward {:e}, backward {:e}",
                 j[(i, k)],
-                d[i]
+                d[i],
+                forward,
+                backward
             );
         }
     }
     Ok(())
+}
+
+/// The one case of `dual_jacobians_match_finite_differences` that proptest
+/// found failing before the test knew of kinks (saved in
+/// `tests/proptest-regressions/buildup.txt` too): at `W = 0` the rich
+/// model's tables have a breakpoint at alpha = 0, so the derivative in `W`
+/// is one-sided; it equals the backward or forward difference, and a
+/// smooth direction (here `U`) still has to match the central one.
+#[test]
+fn jacobian_at_a_table_breakpoint_is_one_sided() {
+    let mut x = [0.0; 14];
+    x[0] = 76.3473339306286;
+    x[1] = -9.988856175648122;
+    x[13] = 0.4;
+    let xv = SVector::<f64, 14>::from_row_slice(&x);
+    let m = rich().aero;
+    check_jacobian(&m, &xv).unwrap();
+    // and the kink is real: central and exact differ in d X / d W
+    let fd_ = actions_vec(&m, &seed(&xv));
+    let j = jacobian_of(&fd_);
+    let h = 1e-4;
+    let (mut xp, mut xm) = (xv, xv);
+    xp[2] += h;
+    xm[2] -= h;
+    let central = (actions_vec(&m, &xp)[0] - actions_vec(&m, &xm)[0]) / (2.0 * h);
+    assert!(
+        (central - j[(0, 2)]).abs() > 0.1,
+        "{central} vs {}",
+        j[(0, 2)]
+    );
 }
 
 proptest! {
