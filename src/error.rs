@@ -10,7 +10,7 @@ use thiserror::Error;
 pub enum Error {
     /// The 3-2-1 Euler kinematics (2.3) cannot be inverted: `|cos theta| <
     /// 1e-8`, the gimbal-lock attitude `theta = +-90 deg`.
-    #[error("Euler-angle singularity: theta = {theta} rad has |cos(theta)| = {cos_theta:e} < 1e-8, so S321^-1 (2.3) does not exist; pick a reference with theta away from +-90 deg")]
+    #[error("Euler-angle singularity: theta = {} rad has |cos(theta)| = {cos_theta:e} < 1e-8, so S321^-1 (2.3) does not exist; pick a reference with theta away from +-90 deg", crate::text::compact(*.theta))]
     EulerSingularity {
         /// Pitch angle theta (rad) at which the inverse was asked for.
         theta: f64,
@@ -68,8 +68,10 @@ pub enum Error {
         /// What was stopped and what became of its output.
         what: String,
     },
-    /// A value outside the range where a model is defined.
-    #[error("`{field}` = {value} is out of range: {reason}")]
+    /// A value outside the range where a model is defined. The message
+    /// writes the value compactly and losslessly ([`crate::text::compact`]:
+    /// `1e308`, not 309 digits); `reason` says which bound it violates.
+    #[error("`{field}` = {} is out of range: {reason}", crate::text::compact(*.value))]
     OutOfRange {
         /// The quantity.
         field: String,

@@ -1,6 +1,15 @@
 //! Text helpers shared by every layer: the "did you mean" suggestion of the
-//! error messages and the lossless number format of the exports and
-//! reports. They depend on nothing else in the crate.
+//! error messages, the lossless number format of the exports and JSON
+//! ([`format_number`]), the compact lossless one of error messages
+//! ([`compact`]) and the rounded one of the text views for people
+//! ([`human`], [`human_angle`], [`human_digits`]). They depend on nothing
+//! else in the crate.
+//!
+//! The rule of the text views: 6 significant digits ([`HUMAN_DIGITS`]),
+//! trailing zeros removed; fixed-point for magnitudes (after rounding)
+//! from `1e-4` to below `1e6` (`0.0153283`, `59.993`, `-123457`), compact
+//! scientific otherwise (`1.23457e-7`, `2.5e6`: no `+`, no leading zeros
+//! in the exponent); zero as `0`; `NaN`, `inf`, `-inf` as is.
 
 /// The closest key among `candidates` when `key` is a near miss: the same
 /// up to case, or at most one edit (keys of up to 4 characters) or two
@@ -68,5 +77,70 @@ pub fn format_number(x: f64, digits: Option<usize>) -> String {
                 trim(&format!("{x:.dec$}"))
             }
         }
+    }
+}
+
+/// Significant digits of the numbers of the text views ([`human`]).
+pub const HUMAN_DIGITS: usize = 6;
+
+/// A number for people: [`HUMAN_DIGITS`] (6) significant digits by the
+/// rule of the module docs: fixed-point for magnitudes from `1e-4` to below
+/// `1e6` after rounding, else compact scientific; zero as `0`. E.g.
+/// `human(0.015328275558) == "0.0153283"`, `human(59.99295) == "59.993"`,
+/// `human(-1.234567e-7) == "-1.23457e-7"`. Not lossless: for JSON, CSV and
+/// the exports use [`format_number`].
+pub fn human(x: f64) -> String {
+    human_digits(x, HUMAN_DIGITS)
+}
+
+/// A number by the rule of [`human`] with `digits` significant digits
+/// instead of 6 (at least 1; the tables of the text views use 4 to fit
+/// their cells): fixed-point for magnitudes from `1e-4` to below `1e6`
+/// after rounding to `digits` digits, else compact scientific; trailing
+/// zeros removed; zero as `0`; `NaN`, `inf`, `-inf` as is.
+pub fn human_digits(x: f64, digits: usize) -> String {
+    if !x.is_finite() {
+        return format!("{x}");
+    }
+    if x == 0.0 {
+        return "0".into();
+    }
+    let p = digits.max(1);
+    let e = format!("{:.*e}", p - 1, x);
+    let (mant, exp) = e.split_once('e').unwrap_or((e.as_str(), "0"));
+    let exp: i32 = exp.parse().unwrap_or(0);
+    let trim = |s: &str| {
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s.to_string()
+        }
+    };
+    if (-4..6).contains(&exp) {
+        let dec = (p as i32 - 1 - exp).max(0) as usize;
+        trim(&format!("{x:.dec$}"))
+    } else {
+        format!("{}e{exp}", trim(mant))
+    }
+}
+
+/// An angle for people: degrees first, radians beside, both by [`human`]:
+/// `human_angle(0.015328275558) == "0.878244 deg (0.0153283 rad)"`.
+/// `rad` in radians.
+pub fn human_angle(rad: f64) -> String {
+    format!("{} deg ({} rad)", human(rad.to_degrees()), human(rad))
+}
+
+/// A number as written in an error message: lossless (the shortest decimal
+/// that parses back to the same bits, so the value the user gave reads as
+/// given) and compact: fixed-point for magnitudes from `1e-4` to below
+/// `1e6`, else scientific without `+` or padding (`1e308`, `-1e9`,
+/// `1.5e-7`, not 300 digits); `NaN`, `inf`, `-inf` as is.
+pub fn compact(x: f64) -> String {
+    let a = x.abs();
+    if !x.is_finite() || a == 0.0 || (1e-4..1e6).contains(&a) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
     }
 }

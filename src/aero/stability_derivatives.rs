@@ -190,7 +190,10 @@ impl Geometry {
             if !(v.is_finite() && v > 0.0) {
                 return Err(Error::InvalidParameter {
                     field: n.into(),
-                    reason: format!("must be finite and positive, got {v} m or m^2"),
+                    reason: format!(
+                        "must be finite and positive, got {} m or m^2",
+                        crate::text::compact(v)
+                    ),
                 });
             }
         }
@@ -276,7 +279,7 @@ impl Reference {
             if !v.is_finite() {
                 return Err(Error::InvalidParameter {
                     field: n.into(),
-                    reason: format!("must be finite, got {v}"),
+                    reason: format!("must be finite, got {}", crate::text::compact(v)),
                 });
             }
         }
@@ -284,14 +287,20 @@ impl Reference {
             if v <= 0.0 {
                 return Err(Error::InvalidParameter {
                     field: n.into(),
-                    reason: format!("must be positive, got {v} {u}"),
+                    reason: format!(
+                        "too small: must be positive (greater than 0 {u}), got {}",
+                        crate::text::compact(v)
+                    ),
                 });
             }
         }
         if self.g < 0.0 {
             return Err(Error::InvalidParameter {
                 field: "g".into(),
-                reason: format!("must not be negative, got {} m/s^2", self.g),
+                reason: format!(
+                    "too small: must not be negative (at least 0 m/s^2), got {}",
+                    crate::text::compact(self.g)
+                ),
             });
         }
         check_theta(self.theta)
@@ -452,7 +461,7 @@ impl DerivativeAircraft {
                 if !v.is_finite() {
                     return Err(Error::InvalidParameter {
                         field: DerivativeTable::name_of(i, j),
-                        reason: format!("must be finite, got {v}"),
+                        reason: format!("must be finite, got {}", crate::text::compact(v)),
                     });
                 }
             }

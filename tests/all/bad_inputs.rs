@@ -1492,15 +1492,16 @@ fn zero_airspeed_in_the_build_up_model() {
         controls: SVector::<f64, 4>::new(0.5, 0.0, 0.0, 0.0),
         rho: 1.225,
     };
-    for v in [
-        Vector3::zeros(),
-        Vector3::new(1e-9, 0.0, 1e-9),
-        Vector3::new(f64::NAN, 0.0, 0.0),
+    for (v, words) in [
+        (Vector3::zeros(), "no derivative"),
+        (Vector3::new(1e-9, 0.0, 1e-9), "no derivative"),
+        // NaN is named as such, not as a too small airspeed
+        (Vector3::new(f64::NAN, 0.0, 0.0), "not finite"),
     ] {
         match ac.aero.check_domain(&air(v)) {
             Err(Error::OutOfRange { field, reason, .. }) => {
                 assert_eq!(field, "airspeed");
-                assert!(reason.contains("no derivative"), "{reason}");
+                assert!(reason.contains(words), "{reason}");
             }
             other => panic!("{v:?}: expected OutOfRange airspeed, got {other:?}"),
         }

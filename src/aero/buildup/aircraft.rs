@@ -55,7 +55,10 @@ impl<A: AeroModel> NonlinearAircraft<A> {
         if !(self.g.is_finite() && self.g >= 0.0) {
             return Err(Error::InvalidParameter {
                 field: "g".into(),
-                reason: format!("must be finite and non-negative, got {} m/s^2", self.g),
+                reason: format!(
+                    "must be finite and non-negative (at least 0 m/s^2), got {}",
+                    crate::text::compact(self.g)
+                ),
             });
         }
         Ok(())

@@ -52,25 +52,59 @@ impl<T: ModelChecks> ModelChecks for &T {
 /// below it, or at `U = W = 0`, [`check_air_data`] refuses the point.
 pub const MIN_AIRSPEED: f64 = 1e-3;
 
+/// The highest airspeed (m/s) the build-up computes with: above it the
+/// squares of the velocity in `V_a^2 = U^2 + V^2 + W^2` and the dynamic
+/// pressure `rho V_a^2 / 2` (times the wing area and span) approach the
+/// largest `f64`, about `1.8e308`, and overflow to infinity.
+pub const MAX_AIRSPEED: f64 = 1e150;
+
 /// Check that the build-up's air data have derivatives at the body velocity
 /// `v = (U, V, W)` (m/s, body axes): `V_a = |v| = sqrt(U^2 + V^2 + W^2)`
 /// and `alpha = atan2(W, U)` have none at `V_a = 0`, nor `alpha` and
 /// `beta = asin(V / V_a)` at `U = W = 0`, and the nondimensional rates
 /// `p b / (2 V_a)` blow up as `V_a -> 0`. [`Error::OutOfRange`] naming the
-/// airspeed (`V_a < MIN_AIRSPEED` or not finite) or alpha (`U = W = 0`);
-/// linearizing or trimming there would put NaN or inf in the matrices.
+/// airspeed (a component not finite, `V_a` above [`MAX_AIRSPEED`] or below
+/// [`MIN_AIRSPEED`], each message naming the bound it violates) or alpha
+/// (`U = W = 0`); linearizing or trimming there would put NaN or inf in
+/// the matrices.
 pub fn check_air_data(v: &Vector3<f64>) -> Result<()> {
     let (u, vs, w) = (v[0], v[1], v[2]);
-    let uw2 = u * u + w * w;
-    let va = (uw2 + vs * vs).sqrt();
-    if !(va.is_finite() && va >= MIN_AIRSPEED) {
+    if let Some((name, x)) = [("U", u), ("V", vs), ("W", w)]
+        .into_iter()
+        .find(|(_, x)| !x.is_finite())
+    {
+        return Err(Error::OutOfRange {
+            field: "airspeed".into(),
+            value: x,
+            reason: format!(
+                "the body velocity component {name} is not finite: the build-up model needs a \
+                 finite airspeed of at least {MIN_AIRSPEED} m/s and at most {} m/s",
+                crate::text::compact(MAX_AIRSPEED)
+            ),
+        });
+    }
+    // |v| without squaring, which would overflow to inf for huge components
+    let va = u.hypot(w).hypot(vs);
+    if va > MAX_AIRSPEED {
         return Err(Error::OutOfRange {
             field: "airspeed".into(),
             value: va,
             reason: format!(
-                "the build-up model needs an airspeed of at least {MIN_AIRSPEED} m/s: at V_a = 0 \
-                 sqrt(U^2 + V^2 + W^2) and atan2(W, U) have no derivative, and the nondimensional \
-                 rates p b / (2 V_a) are unbounded near it"
+                "too large: the build-up model takes an airspeed of at most {} m/s (above it \
+                 V_a^2 and the dynamic pressure rho V_a^2 / 2 overflow to infinity)",
+                crate::text::compact(MAX_AIRSPEED)
+            ),
+        });
+    }
+    let uw2 = u * u + w * w;
+    if va < MIN_AIRSPEED {
+        return Err(Error::OutOfRange {
+            field: "airspeed".into(),
+            value: va,
+            reason: format!(
+                "too small: the build-up model needs an airspeed of at least {MIN_AIRSPEED} m/s: \
+                 at V_a = 0 sqrt(U^2 + V^2 + W^2) and atan2(W, U) have no derivative, and the \
+                 nondimensional rates p b / (2 V_a) are unbounded near it"
             ),
         });
     }
@@ -79,8 +113,9 @@ pub fn check_air_data(v: &Vector3<f64>) -> Result<()> {
             field: "U^2 + W^2 (alpha)".into(),
             value: uw2,
             reason: format!(
-                "U = W = 0 at airspeed {va} m/s (pure sideslip): alpha = atan2(W, U) and \
-                 beta = asin(V / V_a) have no derivative there"
+                "U = W = 0 at airspeed {} m/s (pure sideslip): alpha = atan2(W, U) and \
+                 beta = asin(V / V_a) have no derivative there",
+                crate::text::compact(va)
             ),
         });
     }
@@ -88,10 +123,16 @@ pub fn check_air_data(v: &Vector3<f64>) -> Result<()> {
 }
 
 impl ModelChecks for BuildUp {
-    /// At least [`MIN_AIRSPEED`], finite.
+    /// At least [`MIN_AIRSPEED`], at most [`MAX_AIRSPEED`], finite.
     fn check_airspeed(&self, airspeed: f64) -> Result<()> {
-        // a negative airspeed is refused as such, not as its magnitude
-        check_air_data(&Vector3::new(airspeed.max(0.0), 0.0, 0.0)).map_err(|e| match e {
+        // a negative airspeed is refused as such, not as its magnitude (a
+        // NaN or infinite one as not finite: NaN.max(0) would be 0)
+        let a = if airspeed.is_finite() {
+            airspeed.max(0.0)
+        } else {
+            airspeed
+        };
+        check_air_data(&Vector3::new(a, 0.0, 0.0)).map_err(|e| match e {
             Error::OutOfRange { field, reason, .. } => Error::OutOfRange {
                 field,
                 value: airspeed,

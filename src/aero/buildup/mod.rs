@@ -142,7 +142,7 @@ mod terms;
 mod thrust;
 
 pub use aircraft::NonlinearAircraft;
-pub use checks::{check_air_data, ControlLimits, ModelChecks, MIN_AIRSPEED};
+pub use checks::{check_air_data, ControlLimits, ModelChecks, MAX_AIRSPEED, MIN_AIRSPEED};
 pub use tables::{OutOfRangePolicy, Table, Table1, Table2};
 pub use terms::{Coefficient, Drag, Term, Variable, MAX_POWER, N_VARIABLES};
 pub use thrust::Thrust;
@@ -293,7 +293,7 @@ impl BuildUp {
             if !v.is_finite() {
                 return Err(Error::InvalidParameter {
                     field: n.into(),
-                    reason: format!("must be finite, got {v}"),
+                    reason: format!("must be finite, got {}", crate::text::compact(v)),
                 });
             }
         }
@@ -301,13 +301,19 @@ impl BuildUp {
         if !(t.tmax.is_finite() && t.tmax >= 0.0) {
             return Err(Error::InvalidParameter {
                 field: "Tmax".into(),
-                reason: format!("must be finite and non-negative, got {} N", t.tmax),
+                reason: format!(
+                    "must be finite and non-negative (at least 0 N), got {}",
+                    crate::text::compact(t.tmax)
+                ),
             });
         }
         if !t.density_exponent.is_finite() {
             return Err(Error::InvalidParameter {
                 field: "density_exponent".into(),
-                reason: format!("must be finite, got {}", t.density_exponent),
+                reason: format!(
+                    "must be finite, got {}",
+                    crate::text::compact(t.density_exponent)
+                ),
             });
         }
         let dn = t.direction.norm();

@@ -179,7 +179,10 @@ impl Term {
         if !self.gain.is_finite() {
             return Err(Error::InvalidParameter {
                 field: coefficient.into(),
-                reason: format!("term gain must be finite, got {}", self.gain),
+                reason: format!(
+                    "term gain must be finite, got {}",
+                    crate::text::compact(self.gain)
+                ),
             });
         }
         for &(v, p) in &self.factors {

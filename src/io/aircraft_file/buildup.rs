@@ -212,7 +212,10 @@ impl<'t> Section<'t> {
             _ => return Err(self.err(k, format!("expected a number, got {}", v.type_str()))),
         };
         if !x.is_finite() {
-            return Err(self.err(k, format!("must be finite, got {x}")));
+            return Err(self.err(
+                k,
+                format!("must be finite, got {}", crate::text::compact(x)),
+            ));
         }
         if let Some(why) = implausible(x, Plausible::Signed) {
             return Err(self.err(k, why));
@@ -491,7 +494,7 @@ mod file {
         if n.abs() > 10.0 {
             return Err(s.err(
                 "density_exponent",
-                format!("out of range: |{n}| is above the plausible limit 10 of the exponent of (rho/1.225)^n"),
+                format!("out of range: |{}| is above the plausible limit 10 of the exponent of (rho/1.225)^n", crate::text::compact(n)),
             ));
         }
         let dir = vec3(&mut s, "direction")?.unwrap_or_else(Vector3::x);

@@ -113,14 +113,14 @@ pub fn implausible(x: f64, kind: Plausible) -> Option<String> {
     if ok {
         return None;
     }
-    let x = if (1e-4..1e15).contains(&x.abs()) {
-        format!("{x}")
-    } else {
-        format!("{x:e}")
-    };
+    let low = x < MIN_POSITIVE;
+    let x = crate::text::compact(x);
     Some(match kind {
+        Plausible::Positive if low => format!(
+            "out of range: {x} is below the lower bound {MIN_POSITIVE:e} of the plausible range [{MIN_POSITIVE:e}, {MAX_MAGNITUDE:e}] (beyond it the linearization overflows)"
+        ),
         Plausible::Positive => format!(
-            "out of range: {x} is outside the plausible range [{MIN_POSITIVE:e}, {MAX_MAGNITUDE:e}] (beyond it the linearization overflows)"
+            "out of range: {x} is above the upper bound {MAX_MAGNITUDE:e} of the plausible range [{MIN_POSITIVE:e}, {MAX_MAGNITUDE:e}] (beyond it the linearization overflows)"
         ),
         Plausible::Signed => format!(
             "out of range: |{x}| is above the plausible limit {MAX_MAGNITUDE:e} (beyond it the linearization overflows)"
