@@ -15,6 +15,7 @@ use crate::error::{Error, Result};
 use crate::io::aircraft_file::buildup;
 use crate::io::report::NamedSystem;
 use crate::model::equations::{input, row, state};
+use crate::text;
 use clap::Args;
 use std::fmt::Write as _;
 use std::io::Write as _;
@@ -130,6 +131,7 @@ impl FlightArgs {
                     "load_factor" => "--load-factor",
                     _ => "",
                 };
+                let reason = format!("{}{reason}", bound_violated(&field, value));
                 if option.is_empty() {
                     Error::OutOfRange {
                         field,
@@ -147,6 +149,35 @@ impl FlightArgs {
             e => e,
         })?;
         Ok(c)
+    }
+}
+
+/// Which bound of [`FlightCondition::validate`] a refused value of `field`
+/// violates, as the head of the message (`"not finite; "`, `"too large:
+/// at most ... ; "`, `"too small: at least ...; "`), empty when none of the
+/// known ones: the condition's own reason says the range, this says on
+/// which side of it the value lies.
+fn bound_violated(field: &str, value: f64) -> String {
+    use crate::model::atmosphere::{MAX_ALTITUDE, MIN_ALTITUDE};
+    if !value.is_finite() {
+        return "not finite; ".into();
+    }
+    match field {
+        "airspeed" if value <= 0.0 => "too small: must be greater than 0 m/s; ".into(),
+        "altitude" if value < MIN_ALTITUDE => {
+            format!("too low: at least {} m; ", text::compact(MIN_ALTITUDE))
+        }
+        "altitude" if value > MAX_ALTITUDE => {
+            format!("too high: at most {} m; ", text::compact(MAX_ALTITUDE))
+        }
+        "gamma" | "bank" | "beta" if value >= std::f64::consts::FRAC_PI_2 => {
+            "too large: must be less than pi/2 rad (90 deg); ".into()
+        }
+        "gamma" | "bank" | "beta" if value <= -std::f64::consts::FRAC_PI_2 => {
+            "too small: must be greater than -pi/2 rad (-90 deg); ".into()
+        }
+        "load_factor" if value < 1.0 => "too small: at least 1; ".into(),
+        _ => String::new(),
     }
 }
 
@@ -226,6 +257,52 @@ pub fn describe(c: &Option<FlightCondition>) -> String {
     format!("{what}, V = {} m/s, h = {} m", c.airspeed, c.altitude)
 }
 
+/// [`describe`] for the text views: the numbers by [`text::human`], angles
+/// in degrees beside radians (e.g. `coordinated level turn (zero lateral
+/// force), bank 30 deg (0.523599 rad), V = 60 m/s, h = 1000 m`). The JSON
+/// keeps [`describe`], whose numbers are lossless.
+pub fn describe_human(c: &Option<FlightCondition>) -> String {
+    use crate::analysis::trim::{Coordination, Maneuver, TurnSpec};
+    use crate::text::{human, human_angle};
+    let Some(c) = c else {
+        return "general trim".into();
+    };
+    let what = match c.maneuver {
+        Maneuver::Straight if c.gamma == 0.0 => "straight and level".to_string(),
+        Maneuver::Straight => format!("straight, gamma = {}", human_angle(c.gamma)),
+        Maneuver::Turn { spec, coordination } => {
+            let s = match spec {
+                TurnSpec::TurnRate(r) => format!(
+                    "turn rate {} deg/s ({} rad/s)",
+                    human(r.to_degrees()),
+                    human(r)
+                ),
+                TurnSpec::Bank(p) => format!("bank {}", human_angle(p)),
+                TurnSpec::LoadFactor(n) => format!("load factor {} (1, in g)", human(n)),
+            };
+            let k = match coordination {
+                Coordination::ZeroLateralForce => "zero lateral force",
+                Coordination::ZeroSideslip => "zero sideslip",
+            };
+            format!("coordinated level turn ({k}), {s}")
+        }
+        Maneuver::PullUp { load_factor } => {
+            format!(
+                "pull-up at load factor {} (1, in g; frozen-time)",
+                human(load_factor)
+            )
+        }
+        Maneuver::Sideslip { beta } => {
+            format!("steady-heading sideslip, beta = {}", human_angle(beta))
+        }
+    };
+    format!(
+        "{what}, V = {} m/s, h = {} m",
+        human(c.airspeed),
+        human(c.altitude)
+    )
+}
+
 /// The airspeed of a condition checked against the model
 /// ([`buildup::ModelChecks::check_airspeed`]: the build-up has no
 /// derivatives at zero airspeed), the error naming `--speed`.
@@ -296,45 +373,74 @@ pub fn trim_json(ac: &NonlinearAircraft<BuildUp>, t: &TrimResult) -> serde_json:
     })
 }
 
-/// A readable trim report.
+/// The unit of each control of [`input::NAMES`] in the text views: the
+/// throttle `dT` is a fraction of full thrust (1), the surfaces are
+/// deflections (rad).
+const CONTROL_UNITS: [&str; 4] = ["1 (throttle fraction)", "rad", "rad", "rad"];
+
+/// A readable trim report, numbers for people ([`text::human`]: 6
+/// significant digits, fixed-point from 1e-4 to below 1e6), angles in
+/// degrees beside radians, a unit on every value. `--format json` gives
+/// the lossless numbers.
 pub fn trim_text(ac: &NonlinearAircraft<BuildUp>, t: &TrimResult) -> String {
+    use crate::text::{human, human_angle};
     let mut s = String::new();
     let _ = writeln!(s, "Aircraft: {}", ac.name);
-    let _ = writeln!(s, "Condition: {}", describe(&t.condition));
-    let _ = writeln!(s, "Altitude {} m, rho = {:.6} kg/m^3", t.altitude, t.rho);
+    let _ = writeln!(s, "Condition: {}", describe_human(&t.condition));
+    let _ = writeln!(
+        s,
+        "Altitude {} m, rho = {} kg/m^3",
+        human(t.altitude),
+        human(t.rho)
+    );
     if !t.steady {
         let _ = writeln!(
             s,
-            "NOTE: frozen-time reference (theta' = {:.6} rad/s != 0): an instantaneous trim, not an equilibrium",
-            t.xdot[state::THETA]
+            "NOTE: frozen-time reference (theta' = {} rad/s != 0): an instantaneous trim, not an equilibrium",
+            human(t.xdot[state::THETA])
         );
     }
+    // an angle in degrees beside radians, any other value with its unit
+    let value = |x: f64, unit: &str| {
+        if unit == "rad" {
+            human_angle(x)
+        } else {
+            format!("{} {unit}", human(x))
+        }
+    };
     let _ = writeln!(s, "\nState:");
     for (i, n) in state::NAMES.iter().enumerate() {
-        let _ = writeln!(s, "  {n:<6} = {:>22.15e} {}", t.state[i], state::UNITS[i]);
+        let _ = writeln!(s, "  {n:<6} = {}", value(t.state[i], state::UNITS[i]));
     }
-    let _ = writeln!(s, "  alpha  = {:>22.15e} rad", t.alpha);
-    let _ = writeln!(s, "  beta   = {:>22.15e} rad", t.beta);
-    let _ = writeln!(s, "  Va     = {:>22.15e} m/s (airspeed)", t.airspeed);
+    let _ = writeln!(s, "  alpha  = {}", human_angle(t.alpha));
+    let _ = writeln!(s, "  beta   = {}", human_angle(t.beta));
+    let _ = writeln!(s, "  Va     = {} m/s (airspeed)", human(t.airspeed));
     let _ = writeln!(s, "Controls:");
     for (i, n) in input::NAMES.iter().enumerate() {
         let lim = if t.at_limit[i] { "  AT LIMIT" } else { "" };
-        let _ = writeln!(s, "  {n:<6} = {:>22.15e}{lim}", t.controls[i]);
+        let unit = CONTROL_UNITS.get(i).copied().unwrap_or("1");
+        let _ = writeln!(s, "  {n:<6} = {}{lim}", value(t.controls[i], unit));
     }
     let _ = writeln!(s, "Residuals (scaled):");
     for (n, u, v) in t.residual.iter() {
-        let _ = writeln!(s, "  {n:<14} {v:>12.3e} {u}");
+        let _ = writeln!(s, "  {n:<14} {:>12} {u}", human(v));
     }
     let _ = writeln!(
         s,
-        "Converged in {} iterations ({:?}), largest residual {:.3e}",
-        t.iterations, t.converged_by, t.max_residual
+        "Converged in {} iterations ({:?}), largest residual {} (scaled: m/s^2, rad/s^2, rad/s, m/s)",
+        t.iterations,
+        t.converged_by,
+        human(t.max_residual)
     );
     let r = &t.reference;
     let _ = writeln!(
         s,
-        "Chapter reference: V0 = {:.6} m/s, U0 = {:.6}, W0 = {:.6} m/s, q0 = {:.6} rad/s, theta0 = {:.6} rad",
-        r.speed, r.u0, r.w0, r.q0, r.theta0
+        "Chapter reference: V0 = {} m/s, U0 = {} m/s, W0 = {} m/s, q0 = {} rad/s, theta0 = {}",
+        human(r.speed),
+        human(r.u0),
+        human(r.w0),
+        human(r.q0),
+        human_angle(r.theta0)
     );
     for n in &t.one_sided {
         let _ = writeln!(s, "one-sided derivative: {n}");
@@ -380,8 +486,8 @@ pub fn linearize_at_trim(
     if !dec {
         let _ = writeln!(
             s,
-            "The trim does NOT decouple: the largest longitudinal-lateral coupling entry (chapter scaling) is {:.3e}.",
-            max_coupling(&lin, &sc)
+            "The trim does NOT decouple: the largest longitudinal-lateral coupling entry (chapter scaling) is {} (1).",
+            text::human(max_coupling(&lin, &sc))
         );
         let mut ent = crate::analysis::chapter::coupling_entries(&lin, &sc);
         ent.sort_by(|a, b| b.value.abs().total_cmp(&a.value.abs()));
@@ -390,7 +496,14 @@ pub fn linearize_at_trim(
             .take(8)
             .filter(|e| e.value.abs() >= crate::analysis::chapter::DECOUPLING_TOLERANCE)
         {
-            let _ = writeln!(s, "  {}[{}][{}] = {:.6e}", e.matrix, e.row, e.col, e.value);
+            let _ = writeln!(
+                s,
+                "  {}[{}][{}] = {} (1, scaled)",
+                e.matrix,
+                e.row,
+                e.col,
+                text::human(e.value)
+            );
         }
     }
     let rep = crate::io::report::linearize_report(&da)?;
@@ -424,14 +537,24 @@ pub fn linearize12_at_trim(
         "\n12-state linearization (states {}):",
         NAMES_12.join(" ")
     );
-    let _ = writeln!(s, "A =");
+    let _ = writeln!(
+        s,
+        "A (entry [i][j] in the unit of state i per s per unit of state j; m/s, rad/s, rad, m):"
+    );
     for (i, name) in NAMES_12.iter().enumerate() {
-        let r: Vec<String> = (0..12).map(|j| format!("{:>10.3e}", l.a[(i, j)])).collect();
+        let r: Vec<String> = (0..12)
+            .map(|j| format!("{:>10}", crate::io::report::short_number(l.a[(i, j)])))
+            .collect();
         let _ = writeln!(s, "  {name:<6}{}", r.join(" "));
     }
     let _ = writeln!(s, "eigenvalues (1/s):");
     for e in &ev {
-        let _ = writeln!(s, "  {:>14.6e} {:+.6e}i", e.0, e.1);
+        let im = if e.1 < 0.0 {
+            format!("- {}", text::human(-e.1))
+        } else {
+            format!("+ {}", text::human(e.1))
+        };
+        let _ = writeln!(s, "  {:>12} {im}i", text::human(e.0));
     }
     let _ = writeln!(
         s,
@@ -613,27 +736,42 @@ fn sweep_job(a: &SweepArgs) -> Result<SweepJob> {
         return Err(Error::InvalidParameter {
             field: "--speed".into(),
             reason: format!(
-                "airspeeds must be positive (m/s), the range `{}` starts at {}",
-                a.speed, speeds.start
+                "too small: airspeeds must be positive (greater than 0 m/s), the range `{}` starts at {}",
+                a.speed,
+                text::compact(speeds.start)
             ),
         });
     }
     {
         use crate::aero::buildup::ModelChecks;
-        ac.aero
-            .check_airspeed(speeds.start)
-            .map_err(|e| Error::InvalidParameter {
-                field: "--speed".into(),
-                reason: format!("the range `{}` starts too low: {e}", a.speed),
-            })?;
+        for (end, v) in [("starts", speeds.start), ("ends", speeds.stop)] {
+            ac.aero
+                .check_airspeed(v)
+                .map_err(|e| Error::InvalidParameter {
+                    field: "--speed".into(),
+                    reason: format!(
+                        "the range `{}` {end} at {} m/s: {e}",
+                        a.speed,
+                        text::compact(v)
+                    ),
+                })?;
+        }
     }
     for (end, h) in [("starts", alts.start), ("ends", alts.stop)] {
         if crate::model::atmosphere::check_altitude(h).is_err() {
             return Err(Error::InvalidParameter {
                 field: "--altitude".into(),
                 reason: format!(
-                    "the range `{}` {end} at {h} m, outside the atmosphere table ({} to {} m, ISA)",
+                    "the range `{}` {end} at {} m, {} the atmosphere table ({} to {} m, ISA)",
                     a.altitude,
+                    text::compact(h),
+                    if h < crate::model::atmosphere::MIN_ALTITUDE {
+                        "below the lowest altitude of"
+                    } else if h > crate::model::atmosphere::MAX_ALTITUDE {
+                        "above the highest altitude of"
+                    } else {
+                        "outside"
+                    },
                     crate::model::atmosphere::MIN_ALTITUDE,
                     crate::model::atmosphere::MAX_ALTITUDE
                 ),
@@ -865,7 +1003,7 @@ pub fn derivatives_cmd(
     let text = format!(
         "# Stability and control derivatives of {} at the trim: {}\n# extracted by dual numbers (flightlin::analysis::extract); the derivative aircraft has the same A, B.\n{}",
         ac.name,
-        describe(&Some(*cond)),
+        describe_human(&Some(*cond)),
         crate::io::aircraft_file::to_toml_string(&da)
     );
     match out {

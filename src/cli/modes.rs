@@ -13,6 +13,7 @@ use crate::analysis::position::{linearize12, state12, NAMES_12};
 use crate::analysis::trim::{trim, FlightCondition, TrimOptions};
 use crate::error::{Error, Result};
 use crate::io::verify::{load_hand, parse_hand, verify, Mismatch};
+use crate::text::human;
 use nalgebra::SVector;
 use std::fmt::Write as _;
 
@@ -109,12 +110,15 @@ impl ModesReport {
         for a in &self.approximations {
             let err = a
                 .relative_error
-                .map(|e| format!("{:.2} %", 100.0 * e))
+                .map(|e| format!("{} %", human(100.0 * e)))
                 .unwrap_or("-".into());
             let _ = writeln!(
                 s,
-                "{:<12} {:.6} +- {:.6}i  error {err}  {}",
-                a.mode, a.eigenvalue.0, a.eigenvalue.1, a.method
+                "{:<12} {} +- {}i 1/s  error {err}  {}",
+                a.mode,
+                human(a.eigenvalue.0),
+                human(a.eigenvalue.1),
+                a.method
             );
         }
         let _ = writeln!(s, "\n== Handling qualities (MIL-F-8785C) ==");
@@ -126,8 +130,12 @@ impl ModesReport {
             };
             let _ = writeln!(
                 s,
-                "{:<32} {:>12.4} {:<10} {lvl:<20} [{}; {}]",
-                c.name, c.value, c.unit, c.limits, c.source
+                "{:<32} {:>12} {:<10} {lvl:<20} [{}; {}]",
+                c.name,
+                human(c.value),
+                if c.unit == "-" { "1" } else { c.unit },
+                c.limits,
+                c.source
             );
         }
         s
@@ -140,23 +148,23 @@ impl ModesReport {
 fn write_modes(s: &mut String, title: &str, modes: &[Mode]) {
     let _ = writeln!(s, "\n== {title} ==");
     for m in modes.iter() {
-        let opt = |x: Option<f64>| x.map(|v| format!("{v:.4} s")).unwrap_or("-".into());
+        let opt = |x: Option<f64>| x.map(|v| format!("{} s", human(v))).unwrap_or("-".into());
         let _ = writeln!(
             s,
-            "{:<24} lambda = {:.6} {} {:.6}i 1/s  wn = {:.4} rad/s  zeta = {:.4}  period = {}  t_half = {}",
+            "{:<24} lambda = {} {} {}i 1/s  wn = {} rad/s  zeta = {} (1)  period = {}  t_half = {}",
             m.name,
-            m.eigenvalue.0,
+            human(m.eigenvalue.0),
             if m.eigenvalue.1 > 0.0 { "+-" } else { "+" },
-            m.eigenvalue.1,
-            m.wn,
-            m.zeta,
+            human(m.eigenvalue.1),
+            human(m.wn),
+            human(m.zeta),
             opt(m.period),
             opt(m.t_half)
         );
         let shape: Vec<String> = m
             .shape
             .iter()
-            .map(|(n, mag, ph)| format!("{n} {mag:.4}/{ph:.1}deg"))
+            .map(|(n, mag, ph)| format!("{n} {}/{} deg", human(*mag), human(*ph)))
             .collect();
         let _ = writeln!(
             s,
@@ -174,8 +182,12 @@ fn write_modes(s: &mut String, title: &str, modes: &[Mode]) {
 pub struct TwelveStateReport {
     /// Aircraft name.
     pub aircraft: String,
-    /// The flight condition of the trim, in words.
+    /// The flight condition of the trim, in words, numbers lossless (the
+    /// JSON's; [`crate::cli::flight::describe`]).
     pub condition: String,
+    /// The same for people: numbers by [`crate::text::human`], angles in
+    /// degrees beside radians ([`crate::cli::flight::describe_human`]).
+    pub condition_text: String,
     /// The modes.
     pub modes: TwelveStateModes,
 }
@@ -193,6 +205,7 @@ pub fn twelve_state_report(
     Ok(TwelveStateReport {
         aircraft: ac.name.clone(),
         condition: crate::cli::flight::describe(&Some(*cond)),
+        condition_text: crate::cli::flight::describe_human(&Some(*cond)),
         modes: twelve_state_modes(&lin, &x0, ac.g),
     })
 }
@@ -223,7 +236,7 @@ impl TwelveStateReport {
             s,
             "12-state model (states {}; air density following the altitude) at the trim: {}",
             NAMES_12.join(" "),
-            self.condition
+            self.condition_text
         );
         let _ = writeln!(
             s,
@@ -294,14 +307,20 @@ pub fn sensitivities_text(ac: &DerivativeAircraft, n: usize) -> Result<String> {
         "Aircraft: {}\nEigenvalue sensitivities by hyper-dual numbers (exact); ranked by |p d(lambda)/dp|, the change per 100 % change of the parameter\n\
          (for the CG shifts dx_cg, dy_cg, dz_cg, body axes from the point the derivatives are given at: the change per shift of one chord c = {} m, one span b = {} m for dy_cg).\n\
          Derivatives are per unit of the parameter (per metre for the CG shifts); lambda in 1/s, wn in rad/s.",
-        ac.name, ac.geometry.c, ac.geometry.b
+        ac.name,
+        human(ac.geometry.c),
+        human(ac.geometry.b)
     );
     for ms in lon.iter().chain(lat.iter()) {
         let m = &ms.mode;
         let _ = writeln!(
             s,
-            "\n{} (lambda = {:.6} +- {:.6}i, wn = {:.4}, zeta = {:.4}):",
-            m.name, m.eigenvalue.0, m.eigenvalue.1, m.wn, m.zeta
+            "\n{} (lambda = {} +- {}i 1/s, wn = {} rad/s, zeta = {} (1)):",
+            m.name,
+            human(m.eigenvalue.0),
+            human(m.eigenvalue.1),
+            human(m.wn),
+            human(m.zeta)
         );
         let _ = writeln!(
             s,
@@ -311,8 +330,14 @@ pub fn sensitivities_text(ac: &DerivativeAircraft, n: usize) -> Result<String> {
         for x in ms.largest(n) {
             let _ = writeln!(
                 s,
-                "  {:<14} {:<7} {:>12.5e} {:>14.6e} {:>14.6e} {:>12.4e} {:>12.4e}",
-                x.parameter, x.unit, x.value, x.d_eigenvalue.0, x.d_eigenvalue.1, x.d_wn, x.d_zeta
+                "  {:<14} {:<7} {:>12} {:>14} {:>14} {:>12} {:>12}",
+                x.parameter,
+                x.unit,
+                human(x.value),
+                human(x.d_eigenvalue.0),
+                human(x.d_eigenvalue.1),
+                human(x.d_wn),
+                human(x.d_zeta)
             );
         }
     }

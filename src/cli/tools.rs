@@ -245,7 +245,8 @@ pub struct TfArgs {
     /// unobservable at the output are removed (their modes cancel exactly).
     #[arg(long)]
     pub full: bool,
-    /// Significant digits of the text output (1 to 17); lossless when omitted.
+    /// Significant digits of the text output (1 to 17; 17 is lossless); 6
+    /// when omitted (`crate::text::human`).
     #[arg(long, value_parser = parse_digits, value_name = "N")]
     pub digits: Option<usize>,
     /// Output format (`json`: numbers lossless; see `TransferFunction::to_json`).
@@ -271,7 +272,8 @@ pub fn tf(args: &TfArgs) -> Result<String> {
     };
     let t = aircraft_transfer_function(&ac, args.output.name(), args.input.name(), reduction)?;
     Ok(match args.format {
-        OutputFormat::Text => format_tf(&t, args.digits),
+        // the text view for people: 6 significant digits unless --digits
+        OutputFormat::Text => format_tf(&t, Some(args.digits.unwrap_or(crate::text::HUMAN_DIGITS))),
         OutputFormat::Json => format!("{}\n", t.to_json()),
     })
 }

@@ -404,10 +404,10 @@ impl LinearizeReport {
             let _ = writeln!(
                 o,
                 "WARNING: M = dF/dx' is nearly singular: condition number of M relative to its \
-                 rigid-body part\ndiag(m I, J, S321) is {:.3e} (an aerodynamic v'-derivative, \
+                 rigid-body part\ndiag(m I, J, S321) is {} (an aerodynamic v'-derivative, \
                  such as c1 CZ_alphadot against m1,\nall but cancels the mass); A and B have a \
                  correspondingly fast, stiff mode.",
-                self.mass_condition
+                crate::text::human(self.mass_condition)
             );
         }
         match &self.decoupled {
@@ -415,9 +415,9 @@ impl LinearizeReport {
                 let _ = writeln!(
                     o,
                     "The reference decouples: every longitudinal-lateral coupling entry of M, K, U \
-                     is\nbelow {:e} in the chapter's scaling (largest {:.3e}).",
-                    chapter::DECOUPLING_TOLERANCE,
-                    self.max_coupling
+                     is\nbelow {} in the chapter's scaling (largest {}).",
+                    crate::text::human(chapter::DECOUPLING_TOLERANCE),
+                    crate::text::human(self.max_coupling)
                 );
                 o.push_str(SCALING_NOTE);
                 section(
@@ -441,15 +441,22 @@ impl LinearizeReport {
                 let _ = writeln!(
                     o,
                     "The reference does NOT decouple: the largest longitudinal-lateral coupling \
-                     entry of\nM, K, U in the chapter's scaling is {:.6e} (>= {:e}), so the \
+                     entry of\nM, K, U in the chapter's scaling is {} (>= {}), so the \
                      chapter's decoupled\nforms (2.100)-(2.112) do not describe this model; \
                      only the full model is given.",
-                    self.max_coupling,
-                    chapter::DECOUPLING_TOLERANCE
+                    crate::text::human(self.max_coupling),
+                    crate::text::human(chapter::DECOUPLING_TOLERANCE)
                 );
                 let _ = writeln!(o, "Largest coupling entries (scaled):");
                 for e in &self.largest_couplings {
-                    let _ = writeln!(o, "  {}[{}][{}] = {:.6e}", e.matrix, e.row, e.col, e.value);
+                    let _ = writeln!(
+                        o,
+                        "  {}[{}][{}] = {} (1, scaled)",
+                        e.matrix,
+                        e.row,
+                        e.col,
+                        crate::text::human(e.value)
+                    );
                 }
             }
         }
@@ -473,9 +480,15 @@ by qbar S b, kinematic\nrows unscaled (qbar = rho Vref^2 / 2). Entries below 1e-
 largest are shown as 0.\n";
 
 fn reference_line(r: &Reference) -> String {
+    use crate::text::{human, human_angle};
     let mut s = format!(
-        "Reference: Vref = {} m/s, alpha = {} rad, theta = {} rad, q = {} rad/s, rho = {} kg/m^3, g = {} m/s^2",
-        r.speed, r.alpha, r.theta, r.q, r.rho, r.g
+        "Reference: Vref = {} m/s, alpha = {}, theta = {}, q = {} rad/s, rho = {} kg/m^3, g = {} m/s^2",
+        human(r.speed),
+        human_angle(r.alpha),
+        human_angle(r.theta),
+        human(r.q),
+        human(r.rho),
+        human(r.g)
     );
     for (n, v, u) in [
         ("beta", r.beta, "rad"),
@@ -485,7 +498,11 @@ fn reference_line(r: &Reference) -> String {
         ("r", r.r, "rad/s"),
     ] {
         if v != 0.0 {
-            let _ = write!(s, ", {n} = {v} {u}");
+            if u == "rad" {
+                let _ = write!(s, ", {n} = {}", human_angle(v));
+            } else {
+                let _ = write!(s, ", {n} = {} {u}", human(v));
+            }
         }
     }
     wrap(&s, 100)
@@ -534,25 +551,20 @@ fn system_text(o: &mut String, s: &NamedSystem, with_ab: bool) {
 const LABEL: usize = 8;
 const CELL: usize = 10;
 
-/// A number in at most 9 characters with 4 significant digits.
+/// A number of a matrix table, in at most 9 characters (its cell): the rule
+/// of the text views ([`crate::text::human_digits`]: fixed-point for
+/// magnitudes from 1e-4 to below 1e6, else compact scientific, trailing
+/// zeros removed, zero as `0`) with 4 significant digits, or fewer where
+/// 4 do not fit (`-0.000123`, `-1.23e-15`).
 pub fn short_number(x: f64) -> String {
-    if x == 0.0 {
-        return "0".into();
+    let mut s = String::new();
+    for d in (1..=4).rev() {
+        s = crate::text::human_digits(x, d);
+        if s.len() < CELL {
+            break;
+        }
     }
-    if !x.is_finite() {
-        return format!("{x}");
-    }
-    // the decimal exponent after rounding to 4 significant digits
-    let exp: i32 = format!("{x:.3e}")
-        .split_once('e')
-        .and_then(|(_, e)| e.parse().ok())
-        .unwrap_or(0);
-    if (-3..5).contains(&exp) {
-        let decimals = (3 - exp).max(0) as usize;
-        format!("{x:.decimals$}")
-    } else {
-        format!("{x:.2e}")
-    }
+    s
 }
 
 fn matrix_text(o: &mut String, name: &str, rows: &[&str], cols: &[&str], m: &DMatrix<f64>) {
@@ -574,6 +586,7 @@ fn matrix_text(o: &mut String, name: &str, rows: &[&str], cols: &[&str], m: &DMa
 }
 
 fn eigen_text(o: &mut String, ev: &[(f64, f64)]) {
+    use crate::text::human;
     let _ = writeln!(o, "eigenvalues of A (1/s):");
     let radius = ev.iter().map(|(r, i)| r.hypot(*i)).fold(0.0, f64::max);
     for &(re, im) in ev {
@@ -583,26 +596,24 @@ fn eigen_text(o: &mut String, ev: &[(f64, f64)]) {
         let (value, note) = if im > 0.0 {
             let wn = re.hypot(im);
             (
-                format!("{re:.6} +- {im:.6}i"),
+                format!("{} +- {}i", human(re), human(im)),
                 format!(
-                    "omega_n = {wn:.4} rad/s, zeta = {:.4}, period = {:.3} s",
-                    -re / wn,
-                    2.0 * std::f64::consts::PI / im
+                    "omega_n = {} rad/s, zeta = {} (1), period = {} s",
+                    human(wn),
+                    human(-re / wn),
+                    human(2.0 * std::f64::consts::PI / im)
                 ),
             )
         } else if re.abs() <= 1e-12 * radius {
-            (format!("{re:.6}"), "zero to rounding: neutral".to_string())
+            (human(re), "zero to rounding: neutral".to_string())
         } else if re < 0.0 {
-            (
-                format!("{re:.6}"),
-                format!("time constant = {:.4} s", -1.0 / re),
-            )
+            (human(re), format!("time constant = {} s", human(-1.0 / re)))
         } else {
             (
-                format!("{re:.6}"),
+                human(re),
                 format!(
-                    "unstable, time to double = {:.4} s",
-                    std::f64::consts::LN_2 / re
+                    "unstable, time to double = {} s",
+                    human(std::f64::consts::LN_2 / re)
                 ),
             )
         };
@@ -631,13 +642,13 @@ fn differences_text(o: &mut String, what: &str, d: &[Difference]) {
         };
         let _ = writeln!(
             o,
-            "  {}[{}][{}]: printed {:.9e}, exact {:.9e}, difference {:.6e}  ({ids})",
+            "  {}[{}][{}]: printed {}, exact {}, difference {} (scaled, 1)  ({ids})",
             x.matrix,
             x.row,
             x.col,
-            x.printed,
-            x.exact,
-            x.value()
+            crate::text::human(x.printed),
+            crate::text::human(x.exact),
+            crate::text::human(x.value())
         );
     }
     for id in d
@@ -717,7 +728,11 @@ mod tests {
             (-0.045031, "-0.04503"),
             (53.6448, "53.64"),
             (1247.379, "1247"),
-            (-1.5e-5, "-1.50e-5"),
+            (1.0, "1"),
+            (0.0706, "0.0706"),
+            (-1.5e-5, "-1.5e-5"),
+            (-0.00012345, "-0.000123"),
+            (123456.0, "123500"),
         ] {
             assert_eq!(short_number(x), s);
         }

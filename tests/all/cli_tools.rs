@@ -543,10 +543,7 @@ fn coefficients(v: &Json) -> Vec<f64> {
 fn q_over_de_has_a_zero_at_the_origin_and_zero_static_gain() {
     let text = ok(&["tf", NAVION, "--output", "q", "--input", "de"]);
     assert!(text.starts_with("q/de = ("), "{text}");
-    assert!(
-        text.contains("static gain G(0): 0.0 rad/s per rad"),
-        "{text}"
-    );
+    assert!(text.contains("static gain G(0): 0 rad/s per rad"), "{text}");
     assert!(text.contains("[rad/s per rad]"));
 
     let q = tf_json("q", "de");
