@@ -38,6 +38,7 @@ mod response;
 mod rigid_body;
 mod sensitivity;
 mod state_forms;
+mod text_views;
 mod transfer;
 mod trim;
 mod verify;
