@@ -97,7 +97,8 @@ pub fn human(x: f64) -> String {
 /// instead of 6 (at least 1; the tables of the text views use 4 to fit
 /// their cells): fixed-point for magnitudes from `1e-4` to below `1e6`
 /// after rounding to `digits` digits, else compact scientific; trailing
-/// zeros removed; zero as `0`; `NaN`, `inf`, `-inf` as is.
+/// zeros removed; zero as `0`; `NaN`, `inf`, `-inf` as is. A fixed-point
+/// integer part is never cut: `human_digits(123456.0, 4) == "123456"`.
 pub fn human_digits(x: f64, digits: usize) -> String {
     if !x.is_finite() {
         return format!("{x}");

@@ -72,7 +72,7 @@ fn a_nearly_cancelled_alpha_dot_pivot_is_measured_and_warned_about() {
             "eps {eps}: {text}"
         );
         if c > ILL_CONDITIONED {
-            assert!(text.contains(&format!("{c:.3e}")), "{text}");
+            assert!(text.contains(&flightlin::text::human(c)), "{text}");
         }
     }
 }
