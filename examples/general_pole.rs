@@ -93,13 +93,7 @@ fn main() -> Result<(), Box<dyn Error>> {
     println!("  (residual of (2.36) at these accelerations: {check:.1e})");
 
     // the actions on it: aerodynamics and gravity
-    let air = AirData {
-        v: v_g,
-        omega,
-        v_dot: v_g_dot,
-        controls: u,
-        rho: sys.rho,
-    };
+    let air = AirData::new(v_g, omega, v_g_dot, u, sys.ambient());
     let act = sys.aero.actions(&air);
     let e = Vector3::new(x[state::PHI], x[state::THETA], x[state::PSI]);
     let f = act.force + gravity_body(ac.mass.m, sys.g, &e);

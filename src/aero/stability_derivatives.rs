@@ -512,6 +512,9 @@ impl DerivativeAircraft {
             mass: self.mass,
             g: self.reference.g,
             rho: self.reference.rho,
+            // linearized at the file's density: no altitude, no speed of sound
+            altitude: None,
+            speed_of_sound: None,
             aero: self.aero(),
         }
     }

@@ -56,6 +56,8 @@ pub fn derivative_table<A: AeroModel>(
         ),
         controls: SVector::<D, 4>::from_fn(|i, _| seed(t.controls[i], arg::DT + i)),
         rho: D::from_re(t.rho),
+        altitude: t.air.altitude.map(D::from_re),
+        speed_of_sound: t.air.speed_of_sound.map(D::from_re),
     };
     let act = ac.aero.actions(&air);
     let mut f = SVector::<D, 6>::zeros();

@@ -258,13 +258,7 @@ pub fn output_values<D: Scalar, A: AeroModel>(
     let vn = ned_velocity(x);
     let force = if which.iter().any(|o| o.needs_actions()) {
         let sd = State::from_vector(xdot);
-        let air = AirData {
-            v: s.v,
-            omega: s.omega,
-            v_dot: sd.v,
-            controls: *u,
-            rho: lift(ac.rho),
-        };
+        let air = AirData::new(s.v, s.omega, sd.v, *u, ac.ambient().lifted());
         ac.aero.actions(&air).force
     } else {
         Vector3::zeros()

@@ -15,7 +15,7 @@ use crate::aero::buildup::NonlinearAircraft;
 use crate::analysis::linearize::{jacobians, reference_xdot, ImplicitSystem, Linearization};
 use crate::error::Result;
 use crate::model::aerodynamics::AeroModel;
-use crate::model::atmosphere;
+use crate::model::atmosphere::{self, Atmosphere, Isa};
 use crate::model::equations::{residual_with, state, N_STATES};
 use crate::model::kinematics::body_to_ned;
 use crate::model::scalar::{lift, Scalar};
@@ -53,13 +53,16 @@ impl<A: AeroModel> ImplicitSystem<N_STATES_12, 4> for Positioned<'_, A> {
         let ac = self.aircraft;
         let x9: SVector<D, N_STATES> = x.fixed_rows::<N_STATES>(0).into_owned();
         let xd9: SVector<D, N_STATES> = xdot.fixed_rows::<N_STATES>(0).into_owned();
-        let rho = atmosphere::density(-x[DOWN]);
+        // density and speed of sound follow the altitude `-down` inside the
+        // Jacobian (the altitude and speed of sound of the air data are
+        // scalars `D` for this)
+        let air = Isa.ambient(-x[DOWN]);
         let j = ac.mass.inertia().map(lift::<D>);
         let f9 = residual_with(
             lift(ac.mass.m),
             &j,
             lift(ac.mass.m * ac.g),
-            rho,
+            air,
             |air| ac.aero.actions(air),
             &xd9,
             &x9,

@@ -69,7 +69,7 @@ use crate::analysis::linearize::{
 };
 use crate::analysis::modes::{eigenvector, lateral_modes, longitudinal_modes, Mode};
 use crate::error::Result;
-use crate::model::aerodynamics::{Actions, AirData};
+use crate::model::aerodynamics::{Actions, AirData, Ambient};
 use crate::model::equations::{residual_with, state, InputVector, StateVector, N_STATES};
 use crate::model::rigid_body::{cross, inertia_tensor};
 use crate::model::scalar::{lift, Scalar};
@@ -182,7 +182,8 @@ impl Parameter {
 /// centre of gravity G, with `d` (m, body axes) the position of G from R:
 /// `v_R = v_G - omega x d`, `v_R' = v_G' - omega' x d` (`omega'`, rad/s^2,
 /// is not part of [`AirData`] and is passed apart); angular velocity,
-/// controls and density unchanged. Rigid-body kinematics, as in (2.9).
+/// controls and the ambient air (density, altitude, speed of sound)
+/// unchanged. Rigid-body kinematics, as in (2.9).
 pub fn air_data_at_reference_point<D: Scalar>(
     air: &AirData<D>,
     omega_dot: &Vector3<D>,
@@ -194,8 +195,7 @@ pub fn air_data_at_reference_point<D: Scalar>(
         v: Vector3::from_fn(|k, _| air.v[k] - wd[k]),
         omega: air.omega,
         v_dot: Vector3::from_fn(|k, _| air.v_dot[k] - wdd[k]),
-        controls: air.controls,
-        rho: air.rho,
+        ..*air
     }
 }
 
@@ -299,7 +299,7 @@ pub fn residual_with_parameters<D: Scalar>(
         p.m,
         &j,
         p.m * ac.reference.g,
-        lift(ac.reference.rho),
+        Ambient::density(lift(ac.reference.rho)),
         |air| {
             cg_shifted_actions(&shift, &omega_dot, air, |air_r| {
                 let mut args = aero.arguments(air_r);

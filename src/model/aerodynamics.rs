@@ -25,6 +25,26 @@
 //!     }
 //! }
 //! ```
+//!
+//! # Altitude and Mach
+//!
+//! Besides the density, [`AirData`] carries the altitude and the speed of
+//! sound where the flight condition has them: a trim, linearization or
+//! sweep of a nonlinear aircraft in an atmosphere (the ISA by default, see
+//! [`crate::model::atmosphere::Atmosphere`]) fills both; an aircraft at a
+//! fixed density (a derivative aircraft linearized at its file's density, a
+//! nonlinear one trimmed with [`crate::model::atmosphere::FixedDensity`])
+//! has neither, and they are `None` (never a made-up number).
+//! [`AirData::mach`] gives the Mach number when the speed of sound is known.
+//! A model that only reads `AirData` needs no change for these fields. Code
+//! that builds an `AirData` itself uses [`AirData::new`] (the struct is
+//! `#[non_exhaustive]`, so that later fields do not break it; a struct
+//! literal as written before these fields no longer compiles).
+//!
+//! The altitude and the speed of sound are scalars `D` like the density:
+//! in the 12-state model ([`crate::analysis::position`]) the altitude is a
+//! state, and the density and speed of sound follow it inside the
+//! Jacobian; in the altitude tangent of a trim they carry `d/dh`.
 
 use crate::model::scalar::Scalar;
 use nalgebra::{SVector, Vector3};
@@ -32,9 +52,59 @@ use nalgebra::{SVector, Vector3};
 /// Number of controls in `u = (dT, de, da, dr)` (2.75).
 pub const N_CONTROLS: usize = 4;
 
+/// The ambient air at the aircraft: density, and the altitude and speed of
+/// sound where they are known (see the module docs). What an
+/// [`crate::model::atmosphere::Atmosphere`] gives at an altitude, and what
+/// [`AirData`] copies.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Ambient<D> {
+    /// Air density `rho` (kg/m^3).
+    pub rho: D,
+    /// Geopotential altitude `h` (m) above mean sea level; `None` at a
+    /// fixed density.
+    pub altitude: Option<D>,
+    /// Speed of sound `a` (m/s); `None` at a fixed density.
+    pub speed_of_sound: Option<D>,
+}
+
+impl<D: Scalar> Ambient<D> {
+    /// A fixed density `rho` (kg/m^3) with no altitude and no speed of
+    /// sound.
+    pub fn density(rho: D) -> Self {
+        Self {
+            rho,
+            altitude: None,
+            speed_of_sound: None,
+        }
+    }
+
+    /// The air at altitude `h` (m): density `rho` (kg/m^3) and speed of
+    /// sound `a` (m/s).
+    pub fn at(h: D, rho: D, a: D) -> Self {
+        Self {
+            rho,
+            altitude: Some(h),
+            speed_of_sound: Some(a),
+        }
+    }
+}
+
+impl Ambient<f64> {
+    /// The same air in the scalar `D` (derivatives zero).
+    #[inline(always)]
+    pub fn lifted<D: Scalar>(&self) -> Ambient<D> {
+        Ambient {
+            rho: crate::model::scalar::lift(self.rho),
+            altitude: self.altitude.map(crate::model::scalar::lift),
+            speed_of_sound: self.speed_of_sound.map(crate::model::scalar::lift),
+        }
+    }
+}
+
 /// The air data and controls an aerodynamic model may use. All body axes at
-/// the centre of gravity.
+/// the centre of gravity. Built with [`AirData::new`] outside this crate.
 #[derive(Debug, Clone, Copy)]
+#[non_exhaustive]
 pub struct AirData<D: Scalar> {
     /// Body velocity relative to the air `v = (U, V, W)` (m/s) (2.26).
     pub v: Vector3<D>,
@@ -48,6 +118,57 @@ pub struct AirData<D: Scalar> {
     pub controls: SVector<D, N_CONTROLS>,
     /// Air density `rho` (kg/m^3).
     pub rho: D,
+    /// Geopotential altitude `h` (m) above mean sea level, where the
+    /// condition has one (an atmosphere); `None` at a fixed density.
+    pub altitude: Option<D>,
+    /// Speed of sound `a` (m/s), where the condition has one (an
+    /// atmosphere); `None` at a fixed density.
+    pub speed_of_sound: Option<D>,
+}
+
+impl<D: Scalar> AirData<D> {
+    /// Air data from the body velocity `v` (m/s), angular velocity `omega`
+    /// (rad/s), velocity derivative `v_dot` (m/s^2), controls and the
+    /// ambient air (density, and altitude and speed of sound if known).
+    #[inline(always)]
+    pub fn new(
+        v: Vector3<D>,
+        omega: Vector3<D>,
+        v_dot: Vector3<D>,
+        controls: SVector<D, N_CONTROLS>,
+        ambient: Ambient<D>,
+    ) -> Self {
+        Self {
+            v,
+            omega,
+            v_dot,
+            controls,
+            rho: ambient.rho,
+            altitude: ambient.altitude,
+            speed_of_sound: ambient.speed_of_sound,
+        }
+    }
+
+    /// The ambient air of these air data (density, altitude, speed of
+    /// sound).
+    pub fn ambient(&self) -> Ambient<D> {
+        Ambient {
+            rho: self.rho,
+            altitude: self.altitude,
+            speed_of_sound: self.speed_of_sound,
+        }
+    }
+
+    /// Airspeed `V = |v|` (m/s). Its derivative is NaN at `V = 0`.
+    pub fn airspeed(&self) -> D {
+        self.v.dot(&self.v).sqrt()
+    }
+
+    /// Mach number `M = V / a`, or `None` when the speed of sound is not
+    /// known (a fixed density).
+    pub fn mach(&self) -> Option<D> {
+        self.speed_of_sound.map(|a| self.airspeed() / a)
+    }
 }
 
 /// Aerodynamic and propulsive actions in body axes at G.

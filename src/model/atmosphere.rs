@@ -39,6 +39,7 @@
 //! ```
 
 use crate::error::{Error, Result};
+use crate::model::aerodynamics::Ambient;
 use crate::model::scalar::{lift, Scalar};
 
 /// Sea-level density `rho0` (kg/m^3); also the reference of the thrust
@@ -147,4 +148,146 @@ pub fn geopotential_altitude(z: f64) -> f64 {
 pub fn density_checked(h: f64) -> Result<f64> {
     check_altitude(h)?;
     Ok(density(h))
+}
+
+/// A model of the atmosphere: the air at an altitude. One required method,
+/// pure and generic over the scalar so that density and speed of sound can
+/// vary with altitude inside a Jacobian (the 12-state model, the altitude
+/// tangent of a trim). The trims, linearizations and sweeps of a nonlinear
+/// aircraft take one (`trim_in` and friends in [`crate::analysis::trim`]);
+/// their forms without it use [`Isa`].
+///
+/// ```
+/// use flightlin::model::aerodynamics::Ambient;
+/// use flightlin::model::atmosphere::Atmosphere;
+/// use flightlin::model::scalar::{lift, Scalar};
+///
+/// /// An isothermal atmosphere at 250 K with a 8 km scale height.
+/// struct Isothermal;
+///
+/// impl Atmosphere for Isothermal {
+///     fn ambient<D: Scalar>(&self, h: D) -> Ambient<D> {
+///         let rho = (h * (-1.0 / 8000.0)).exp() * 1.2;
+///         Ambient::at(h, rho, lift::<D>((1.4 * 287.05287 * 250.0f64).sqrt()))
+///     }
+/// }
+/// let air = Isothermal.ambient(8000.0);
+/// assert!((air.rho - 1.2 / std::f64::consts::E).abs() < 1e-12);
+/// ```
+pub trait Atmosphere {
+    /// The ambient air at geopotential altitude `h` (m): density (kg/m^3),
+    /// and for an atmosphere `Ambient::at(h, rho, a)` with the altitude and
+    /// the speed of sound `a` (m/s); a fixed density gives
+    /// `Ambient::density(rho)` (no altitude, no speed of sound).
+    fn ambient<D: Scalar>(&self, h: D) -> Ambient<D>;
+
+    /// Check that the model covers altitude `h` (m): by default any finite
+    /// altitude ([`Error::OutOfRange`] for NaN or infinity); [`Isa`] allows
+    /// `[0, 20000]` m ([`check_altitude`]).
+    fn check_altitude(&self, h: f64) -> Result<()> {
+        if h.is_finite() {
+            Ok(())
+        } else {
+            Err(Error::OutOfRange {
+                field: "altitude".into(),
+                value: h,
+                reason: "must be finite (m)".into(),
+            })
+        }
+    }
+
+    /// A note when `h` (m) sits on a kink of the model, where its
+    /// derivatives are one-sided (listed with a trim's one-sided
+    /// derivatives); by default none, for [`Isa`] the tropopause
+    /// ([`on_kink`]).
+    fn one_sided(&self, _h: f64) -> Option<String> {
+        None
+    }
+}
+
+/// The International Standard Atmosphere of this module as an
+/// [`Atmosphere`]: [`density`] and [`speed_of_sound`], range `[0, 20000]` m,
+/// one-sided at the tropopause. The default of every trim, linearization
+/// and sweep.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Isa;
+
+impl Atmosphere for Isa {
+    #[inline(always)]
+    fn ambient<D: Scalar>(&self, h: D) -> Ambient<D> {
+        Ambient::at(h, density(h), speed_of_sound(h))
+    }
+
+    fn check_altitude(&self, h: f64) -> Result<()> {
+        check_altitude(h)
+    }
+
+    fn one_sided(&self, h: f64) -> Option<String> {
+        on_kink(h).then(|| {
+            "altitude = 11000 m is on the tropopause: density derivative one-sided (from below)"
+                .into()
+        })
+    }
+}
+
+/// Lowest density accepted by [`FixedDensity::new`] (kg/m^3), about the ISA
+/// density at 45 km.
+pub const MIN_FIXED_DENSITY: f64 = 1e-3;
+/// Highest density accepted by [`FixedDensity::new`] (kg/m^3), above any
+/// air at the surface (about 1.5 kg/m^3 at -50 C and 1050 hPa).
+pub const MAX_FIXED_DENSITY: f64 = 2.0;
+
+/// A fixed air density, the same at every altitude, with no altitude and no
+/// speed of sound in the air data ([`Ambient::density`]): a model that reads
+/// the Mach number sees `None`. The condition's altitude is then only
+/// recorded, and any finite altitude is accepted.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FixedDensity {
+    rho: f64,
+}
+
+impl FixedDensity {
+    /// A fixed density `rho` (kg/m^3): [`Error::OutOfRange`] with field
+    /// `density` unless finite and within `[MIN_FIXED_DENSITY,
+    /// MAX_FIXED_DENSITY]`.
+    pub fn new(rho: f64) -> Result<Self> {
+        if (MIN_FIXED_DENSITY..=MAX_FIXED_DENSITY).contains(&rho) {
+            Ok(Self { rho })
+        } else {
+            Err(Error::OutOfRange {
+                field: "density".into(),
+                value: rho,
+                reason: format!(
+                    "an air density must be finite and within {MIN_FIXED_DENSITY} to {MAX_FIXED_DENSITY} kg/m^3"
+                ),
+            })
+        }
+    }
+
+    /// The density (kg/m^3).
+    pub fn rho(&self) -> f64 {
+        self.rho
+    }
+}
+
+impl Atmosphere for FixedDensity {
+    #[inline(always)]
+    fn ambient<D: Scalar>(&self, _h: D) -> Ambient<D> {
+        Ambient::density(lift(self.rho))
+    }
+}
+
+impl<T: Atmosphere> Atmosphere for &T {
+    #[inline(always)]
+    fn ambient<D: Scalar>(&self, h: D) -> Ambient<D> {
+        (**self).ambient(h)
+    }
+
+    fn check_altitude(&self, h: f64) -> Result<()> {
+        (**self).check_altitude(h)
+    }
+
+    fn one_sided(&self, h: f64) -> Option<String> {
+        (**self).one_sided(h)
+    }
 }

@@ -13,7 +13,7 @@
 //! The model is implicit because the aerodynamic actions may depend on `v'`
 //! (the alpha-dot and beta-dot derivatives).
 
-use crate::model::aerodynamics::{Actions, AeroModel, AirData, N_CONTROLS};
+use crate::model::aerodynamics::{Actions, AeroModel, AirData, Ambient, N_CONTROLS};
 use crate::model::gravity::gravity_body_trig;
 use crate::model::kinematics::{s321_times, EulerTrig};
 use crate::model::rigid_body::{rotational_inertia_p, translational_inertia_p, MassProperties};
@@ -127,9 +127,9 @@ impl<D: Scalar> State<D> {
     }
 }
 
-/// A rigid aircraft: mass properties, gravity, air density and a model of
-/// the aerodynamic and propulsive actions. The equations (2.36) see only
-/// these.
+/// A rigid aircraft: mass properties, gravity, the ambient air (density,
+/// and altitude and speed of sound where known) and a model of the
+/// aerodynamic and propulsive actions. The equations (2.36) see only these.
 #[derive(Debug, Clone)]
 pub struct RigidAircraft<A> {
     /// Mass and inertia at G (2.24).
@@ -138,8 +138,27 @@ pub struct RigidAircraft<A> {
     pub g: f64,
     /// Air density `rho` (kg/m^3) passed to the aerodynamic model.
     pub rho: f64,
+    /// Geopotential altitude (m) passed to the aerodynamic model
+    /// ([`AirData::altitude`]); `None` at a fixed density (a derivative
+    /// aircraft at its file's density).
+    pub altitude: Option<f64>,
+    /// Speed of sound (m/s) passed to the aerodynamic model
+    /// ([`AirData::speed_of_sound`]); `None` at a fixed density.
+    pub speed_of_sound: Option<f64>,
     /// The aerodynamic and propulsive model.
     pub aero: A,
+}
+
+impl<A> RigidAircraft<A> {
+    /// The ambient air of this aircraft (density, altitude, speed of sound).
+    #[inline(always)]
+    pub fn ambient(&self) -> Ambient<f64> {
+        Ambient {
+            rho: self.rho,
+            altitude: self.altitude,
+            speed_of_sound: self.speed_of_sound,
+        }
+    }
 }
 
 /// The implicit residual `F(x', x, u)` of (2.36a-i) (rows as in [`row`]):
@@ -155,7 +174,7 @@ pub fn residual<D: Scalar, A: AeroModel>(
         lift(ac.mass.m),
         &j,
         lift(ac.mass.m * ac.g),
-        lift(ac.rho),
+        ac.ambient().lifted(),
         |air| ac.aero.actions(air),
         xdot,
         x,
@@ -164,8 +183,9 @@ pub fn residual<D: Scalar, A: AeroModel>(
 }
 
 /// The residual of (2.36a-i) with every parameter a scalar: mass `m` (kg),
-/// inertia tensor `j` (kg m^2, (2.24)), weight `m g` (N), density `rho`
-/// (kg/m^3), and the aerodynamic actions as a function of the air data.
+/// inertia tensor `j` (kg m^2, (2.24)), weight `m g` (N), the ambient air
+/// `air` (density `rho` in kg/m^3, altitude and speed of sound where
+/// known), and the aerodynamic actions as a function of the air data.
 /// [`residual`] is this function with the parameters lifted from `f64`;
 /// derivatives with respect to parameters (eigenvalue sensitivities) call it
 /// with dual-valued parameters.
@@ -175,14 +195,14 @@ pub fn residual_with<D: Scalar, F: FnOnce(&AirData<D>) -> Actions<D>>(
     m: D,
     j: &Matrix3<D>,
     weight: D,
-    rho: D,
+    air: Ambient<D>,
     aero: F,
     xdot: &StateVector<D>,
     x: &StateVector<D>,
     u: &InputVector<D>,
 ) -> StateVector<D> {
     let trig = EulerTrig::of(&Vector3::new(x[state::PHI], x[state::THETA], x[state::PSI]));
-    residual_with_trig(m, j, weight, rho, aero, xdot, x, u, &trig)
+    residual_with_trig(m, j, weight, air, aero, xdot, x, u, &trig)
 }
 
 /// [`residual_with`] with the sines and cosines of the state's bank and
@@ -195,7 +215,7 @@ pub fn residual_with_trig<D: Scalar, F: FnOnce(&AirData<D>) -> Actions<D>>(
     m: D,
     j: &Matrix3<D>,
     weight: D,
-    rho: D,
+    air: Ambient<D>,
     aero: F,
     xdot: &StateVector<D>,
     x: &StateVector<D>,
@@ -205,13 +225,13 @@ pub fn residual_with_trig<D: Scalar, F: FnOnce(&AirData<D>) -> Actions<D>>(
     // the air data are built straight from the state (no intermediate
     // copies of the large dual scalars), and the rigid-body terms read
     // them back from there
-    let air = AirData {
-        v: Vector3::new(x[state::U], x[state::V], x[state::W]),
-        omega: Vector3::new(x[state::P], x[state::Q], x[state::R]),
-        v_dot: Vector3::new(xdot[state::U], xdot[state::V], xdot[state::W]),
-        controls: *u,
-        rho,
-    };
+    let air = AirData::new(
+        Vector3::new(x[state::U], x[state::V], x[state::W]),
+        Vector3::new(x[state::P], x[state::Q], x[state::R]),
+        Vector3::new(xdot[state::U], xdot[state::V], xdot[state::W]),
+        *u,
+        air,
+    );
     let act = aero(&air);
     let fg = gravity_body_trig(weight, trig);
     let omega_dot = Vector3::new(xdot[state::P], xdot[state::Q], xdot[state::R]);

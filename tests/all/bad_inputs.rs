@@ -1482,15 +1482,17 @@ fn trim_outside_an_error_table_is_reported() {
 #[test]
 fn zero_airspeed_in_the_build_up_model() {
     use flightlin::aero::buildup::{check_air_data, ModelChecks, MIN_AIRSPEED};
-    use flightlin::model::aerodynamics::AirData;
+    use flightlin::model::aerodynamics::{AirData, Ambient};
     use nalgebra::{SVector, Vector3};
     let ac = buildup::parse(TRAINER, "trainer.toml", "trainer").expect("valid");
-    let air = |v: Vector3<f64>| AirData {
-        v,
-        omega: Vector3::zeros(),
-        v_dot: Vector3::zeros(),
-        controls: SVector::<f64, 4>::new(0.5, 0.0, 0.0, 0.0),
-        rho: 1.225,
+    let air = |v: Vector3<f64>| {
+        AirData::new(
+            v,
+            Vector3::zeros(),
+            Vector3::zeros(),
+            SVector::<f64, 4>::new(0.5, 0.0, 0.0, 0.0),
+            Ambient::density(1.225),
+        )
     };
     for v in [
         Vector3::zeros(),

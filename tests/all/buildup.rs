@@ -6,7 +6,7 @@ use flightlin::aero::buildup::*;
 use flightlin::analysis::linearize::{jacobian_of, seed, values};
 use flightlin::analysis::trim::{trim, FlightCondition, TrimOptions};
 use flightlin::io::aircraft_file::buildup::{load, parse, parse_monomial};
-use flightlin::model::aerodynamics::{AeroModel, AirData};
+use flightlin::model::aerodynamics::{AeroModel, AirData, Ambient};
 use flightlin::model::atmosphere;
 use flightlin::model::scalar::Scalar;
 use flightlin::Error;
@@ -271,13 +271,13 @@ fn air_data() -> impl Strategy<Value = [f64; 14]> {
 }
 
 fn air_of<D: Scalar>(x: &SVector<D, 14>) -> AirData<D> {
-    AirData {
-        v: Vector3::new(x[0], x[1], x[2]),
-        omega: Vector3::new(x[3], x[4], x[5]),
-        v_dot: Vector3::new(x[6], x[7], x[8]),
-        controls: SVector::<D, 4>::new(x[9], x[10], x[11], x[12]),
-        rho: x[13],
-    }
+    AirData::new(
+        Vector3::new(x[0], x[1], x[2]),
+        Vector3::new(x[3], x[4], x[5]),
+        Vector3::new(x[6], x[7], x[8]),
+        SVector::<D, 4>::new(x[9], x[10], x[11], x[12]),
+        Ambient::density(x[13]),
+    )
 }
 
 fn actions_vec<D: Scalar>(m: &BuildUp, x: &SVector<D, 14>) -> SVector<D, 6> {
@@ -372,13 +372,13 @@ fn thrust_line_offset_and_density_exponent() {
     };
     let mut no_thrust = m.clone();
     no_thrust.thrust.tmax = 0.0;
-    let air = AirData {
-        v: Vector3::new(60.0, 0.0, 1.0),
-        omega: Vector3::zeros(),
-        v_dot: Vector3::zeros(),
-        controls: SVector::<f64, 4>::new(0.6, 0.0, 0.0, 0.0),
-        rho: 0.9,
-    };
+    let air = AirData::new(
+        Vector3::new(60.0, 0.0, 1.0),
+        Vector3::zeros(),
+        Vector3::zeros(),
+        SVector::<f64, 4>::new(0.6, 0.0, 0.0, 0.0),
+        Ambient::density(0.9),
+    );
     let t = 0.6 * 2000.0 * (0.9f64 / 1.225).powf(0.7);
     let a = m.actions(&air);
     let b = no_thrust.actions(&air);

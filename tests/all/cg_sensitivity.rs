@@ -24,7 +24,7 @@ use flightlin::analysis::eigen::eigenvalues;
 use flightlin::analysis::linearize::{jacobians, reference_xdot, state_space, ImplicitSystem};
 use flightlin::analysis::sensitivity::*;
 use flightlin::io::aircraft_file::default_aircraft;
-use flightlin::model::aerodynamics::{AeroModel, AirData};
+use flightlin::model::aerodynamics::{AeroModel, AirData, Ambient};
 use flightlin::model::equations::{residual, row, state, N_STATES};
 use flightlin::model::gravity::gravity_body_p;
 use flightlin::model::kinematics::s321;
@@ -86,13 +86,13 @@ impl ImplicitSystem<9, 4> for PoleForm {
         let e = Vector3::new(x[6], x[7], x[8]);
         let vd = Vector3::new(xdot[0], xdot[1], xdot[2]);
         let ed = Vector3::new(xdot[6], xdot[7], xdot[8]);
-        let act = self.aero.actions(&AirData {
+        let act = self.aero.actions(&AirData::new(
             v,
-            omega: om,
-            v_dot: vd,
-            controls: *u,
-            rho: lift(self.rho),
-        });
+            om,
+            vd,
+            *u,
+            Ambient::density(lift(self.rho)),
+        ));
         let fg = gravity_body_p(lift::<D>(self.weight), &e);
         // gravity acts at G: its moment about P is d x f_g
         let mg = cross(&self.d.map(lift::<D>), &fg);

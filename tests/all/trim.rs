@@ -300,13 +300,13 @@ fn zero_sideslip_turn_satisfies_the_bank_formula() {
         assert_eq!(r.beta, 0.0);
         let p = r.point;
         let mu = (p.phi.sin() * p.theta.cos()).asin();
-        let air = AirData {
-            v: Vector3::new(r.state[0], r.state[1], r.state[2]),
-            omega: Vector3::new(r.state[3], r.state[4], r.state[5]),
-            v_dot: Vector3::zeros(),
-            controls: r.controls,
-            rho: r.rho,
-        };
+        let air = AirData::new(
+            Vector3::new(r.state[0], r.state[1], r.state[2]),
+            Vector3::new(r.state[3], r.state[4], r.state[5]),
+            Vector3::zeros(),
+            r.controls,
+            r.air,
+        );
         let ny = ac.aero.actions(&air).force[1] / (ac.mass.m * g);
         let exact = v * rate / g - ny / mu.cos();
         assert!((mu.tan() - exact).abs() < 1e-11, "{} vs {exact}", mu.tan());
@@ -365,13 +365,13 @@ fn load_factor_turn_has_that_specific_force() {
     for n in [1.2, 1.5, 2.0] {
         let r = trim(&ac, &FlightCondition::load_factor(60.0, 1000.0, n), &opts()).unwrap();
         assert_converged(&r);
-        let air = AirData {
-            v: Vector3::new(r.state[0], r.state[1], r.state[2]),
-            omega: Vector3::new(r.state[3], r.state[4], r.state[5]),
-            v_dot: Vector3::zeros(),
-            controls: r.controls,
-            rho: r.rho,
-        };
+        let air = AirData::new(
+            Vector3::new(r.state[0], r.state[1], r.state[2]),
+            Vector3::new(r.state[3], r.state[4], r.state[5]),
+            Vector3::zeros(),
+            r.controls,
+            r.air,
+        );
         let f = ac.aero.actions(&air).force;
         let got = f.norm() / (ac.mass.m * ac.g);
         assert!((got - n).abs() < 1e-11, "n = {got} vs {n}");
@@ -389,13 +389,13 @@ fn pull_up_is_a_frozen_time_reference_at_its_load_factor() {
         assert_eq!(r.xdot, reference_xdot(&r.state).unwrap());
         assert_eq!(r.xdot[7], r.reference.q0);
         // the normal load factor from the model's own force: -f . z_w / g
-        let air = AirData {
-            v: Vector3::new(r.state[0], r.state[1], r.state[2]),
-            omega: Vector3::new(r.state[3], r.state[4], r.state[5]),
-            v_dot: Vector3::zeros(),
-            controls: r.controls,
-            rho: r.rho,
-        };
+        let air = AirData::new(
+            Vector3::new(r.state[0], r.state[1], r.state[2]),
+            Vector3::new(r.state[3], r.state[4], r.state[5]),
+            Vector3::zeros(),
+            r.controls,
+            r.air,
+        );
         let f = ac.aero.actions(&air).force;
         let (sa, ca) = r.alpha.sin_cos();
         let got = (f[0] * sa - f[2] * ca) / (ac.mass.m * ac.g);

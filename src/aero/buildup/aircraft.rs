@@ -5,8 +5,8 @@
 use super::checks::ControlLimits;
 use crate::aero::stability_derivatives::Geometry;
 use crate::error::{Error, Result};
-use crate::model::aerodynamics::AeroModel;
-use crate::model::atmosphere;
+use crate::model::aerodynamics::{AeroModel, Ambient};
+use crate::model::atmosphere::{Atmosphere, Isa};
 use crate::model::equations::RigidAircraft;
 use crate::model::rigid_body::MassProperties;
 
@@ -30,21 +30,38 @@ pub struct NonlinearAircraft<A> {
 }
 
 impl<A: AeroModel> NonlinearAircraft<A> {
-    /// The rigid aircraft (2.36) at air density `rho` (kg/m^3), borrowing
-    /// the model.
+    /// The rigid aircraft (2.36) at air density `rho` (kg/m^3), with no
+    /// altitude and no speed of sound in its air data, borrowing the model.
     pub fn at_density(&self, rho: f64) -> RigidAircraft<&A> {
+        self.in_air(Ambient::density(rho))
+    }
+
+    /// The rigid aircraft (2.36) in the ambient air `air` (density, and
+    /// altitude and speed of sound where known), borrowing the model.
+    #[inline(always)]
+    pub fn in_air(&self, air: Ambient<f64>) -> RigidAircraft<&A> {
         RigidAircraft {
             mass: self.mass,
             g: self.g,
-            rho,
+            rho: air.rho,
+            altitude: air.altitude,
+            speed_of_sound: air.speed_of_sound,
             aero: &self.aero,
         }
     }
 
-    /// The rigid aircraft at the ISA density of altitude `h` (m); an
-    /// altitude outside `[0, 20000]` m is [`Error::OutOfRange`].
+    /// The rigid aircraft in the ISA at altitude `h` (m) (density, altitude
+    /// and speed of sound); an altitude outside `[0, 20000]` m is
+    /// [`Error::OutOfRange`].
     pub fn at_altitude(&self, h: f64) -> Result<RigidAircraft<&A>> {
-        Ok(self.at_density(atmosphere::density_checked(h)?))
+        self.at_altitude_in(h, &Isa)
+    }
+
+    /// The rigid aircraft in the atmosphere `atm` at altitude `h` (m): its
+    /// [`Atmosphere::check_altitude`] error outside the model's range.
+    pub fn at_altitude_in<M: Atmosphere>(&self, h: f64, atm: &M) -> Result<RigidAircraft<&A>> {
+        atm.check_altitude(h)?;
+        Ok(self.in_air(atm.ambient(h)))
     }
 
     /// Validate mass, geometry, limits and `g`.

@@ -342,7 +342,8 @@ pub enum Maneuver {
 pub struct FlightCondition {
     /// Airspeed `V` (m/s).
     pub airspeed: f64,
-    /// Altitude `h` (m), for the ISA density.
+    /// Altitude `h` (m), for the density (and speed of sound) of the
+    /// trim's atmosphere, the ISA by default.
     pub altitude: f64,
     /// Flight-path angle `gamma` (rad), positive climbing.
     pub gamma: f64,
@@ -432,8 +433,14 @@ impl FlightCondition {
     }
 
     /// Validate the numbers (finite, positive speed, angles within 90 deg,
-    /// turn load factor at least 1) and the altitude range.
+    /// turn load factor at least 1) and the altitude range of the ISA.
     pub fn validate(&self) -> Result<()> {
+        self.validate_in(&atmosphere::Isa)
+    }
+
+    /// [`FlightCondition::validate`] with the altitude range of the
+    /// atmosphere `atm` ([`atmosphere::Atmosphere::check_altitude`]).
+    pub fn validate_in<M: atmosphere::Atmosphere>(&self, atm: &M) -> Result<()> {
         let bad = |field: &str, value: f64, reason: &str| {
             Err(Error::OutOfRange {
                 field: field.into(),
@@ -448,7 +455,7 @@ impl FlightCondition {
                 "must be finite and positive (m/s)",
             );
         }
-        atmosphere::check_altitude(self.altitude)?;
+        atm.check_altitude(self.altitude)?;
         let half_pi = std::f64::consts::FRAC_PI_2;
         if !below(self.gamma.abs(), half_pi) {
             return bad("gamma", self.gamma, "must be within (-pi/2, pi/2) rad");

@@ -11,8 +11,7 @@ use super::{
     Constraint, Coordination, FlightCondition, Maneuver, TrimPoint, TrimVariable, TurnSpec,
 };
 use crate::error::{Error, Result};
-use crate::model::aerodynamics::AeroModel;
-use crate::model::atmosphere;
+use crate::model::aerodynamics::{AeroModel, Ambient};
 use crate::model::equations::{residual_with_trig, row, InputVector, RigidAircraft, StateVector};
 use crate::model::kinematics::EulerTrig;
 use crate::model::scalar::{lift, sin_cos, Scalar};
@@ -45,7 +44,9 @@ pub(super) struct Params<D> {
     pub(super) speed: D,
     pub(super) gamma: D,
     pub(super) load_factor: D,
-    pub(super) rho: D,
+    /// The ambient air (density, and altitude and speed of sound where
+    /// known) from the trim's atmosphere at its altitude.
+    pub(super) air: Ambient<D>,
 }
 
 impl Params<f64> {
@@ -55,7 +56,7 @@ impl Params<f64> {
             speed: lift(self.speed),
             gamma: lift(self.gamma),
             load_factor: lift(self.load_factor),
-            rho: lift(self.rho),
+            air: self.air.lifted(),
         }
     }
 }
@@ -229,7 +230,7 @@ pub(super) fn equations_and_rows<D: Scalar, A: AeroModel, const N: usize>(
         lift(ac.mass.m),
         &j,
         lift(ac.mass.m * ac.g),
-        par.rho,
+        par.air,
         |air| ac.aero.actions(air),
         &xd,
         &x,
@@ -266,11 +267,13 @@ pub(super) enum Built {
     S8(Setup<8>),
 }
 
-/// The setup and parameters of a built-in condition from `start`; `cold`
-/// (no start given) adds the coordinated-turn bank of a turn given by its
-/// rate or load factor (see [`TrimOptions::start`]).
+/// The setup and parameters of a built-in condition from `start` in the
+/// ambient air `air`; `cold` (no start given) adds the coordinated-turn
+/// bank of a turn given by its rate or load factor (see
+/// [`TrimOptions::start`]).
 pub(super) fn build(
     cond: &FlightCondition,
+    air: Ambient<f64>,
     g: f64,
     start: &TrimPoint,
     cold: bool,
@@ -399,7 +402,7 @@ pub(super) fn build(
             speed: cond.airspeed,
             gamma: cond.gamma,
             load_factor,
-            rho: atmosphere::density(cond.altitude),
+            air,
         },
     )
 }
@@ -429,13 +432,13 @@ mod tests {
             let u = InputVector::from_column_slice(&[0.6, 0.02, -0.03, 0.04]);
             let trig = EulerTrig::of(&Vector3::new(x[6], x[7], x[8]));
             let f = sc.apply(&residual(&rigid, &xd, &x, &u));
-            let air = AirData {
-                v: Vector3::new(x[0], x[1], x[2]),
-                omega: Vector3::new(x[3], x[4], x[5]),
-                v_dot: Vector3::new(xd[0], xd[1], xd[2]),
-                controls: u,
-                rho: 1.1,
-            };
+            let air = AirData::new(
+                Vector3::new(x[0], x[1], x[2]),
+                Vector3::new(x[3], x[4], x[5]),
+                Vector3::new(xd[0], xd[1], xd[2]),
+                u,
+                Ambient::density(1.1),
+            );
             let y = rigid.aero.actions(&air).force[1] / (ac.mass.m * ac.g);
             let from_row = side_load_from_row(&x, &xd, ac.g, &trig, &f);
             assert!(y.abs() > 1e-3, "state {n}: side force too small to test");

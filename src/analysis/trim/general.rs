@@ -7,7 +7,7 @@ use super::{below, solve, Constraint, TrimOptions, TrimPoint, TrimResult, TrimVa
 use crate::aero::buildup::{ModelChecks, NonlinearAircraft};
 use crate::error::{Error, Result};
 use crate::model::aerodynamics::AeroModel;
-use crate::model::atmosphere;
+use crate::model::atmosphere::{Atmosphere, Isa};
 use crate::model::equations::row;
 
 /// A trim in general form: the user names the free variables and as many
@@ -26,7 +26,10 @@ pub struct GeneralTrim<const N: usize> {
     pub constraints: [Constraint; N],
 }
 
-pub(super) fn check_general<const N: usize>(spec: &GeneralTrim<N>) -> Result<()> {
+pub(super) fn check_general<M: Atmosphere, const N: usize>(
+    spec: &GeneralTrim<N>,
+    atm: &M,
+) -> Result<()> {
     for i in 0..N {
         for k in 0..i {
             if spec.free[i] == spec.free[k] {
@@ -73,7 +76,7 @@ pub(super) fn check_general<const N: usize>(spec: &GeneralTrim<N>) -> Result<()>
             reason: "must be positive (m/s)".into(),
         });
     }
-    atmosphere::check_altitude(spec.altitude)
+    atm.check_altitude(spec.altitude)
 }
 
 /// Trim in general form: the free variables of `spec` are found so that its
@@ -81,22 +84,36 @@ pub(super) fn check_general<const N: usize>(spec: &GeneralTrim<N>) -> Result<()>
 /// Residuals of the equations not among the constraints are reported, and
 /// must vanish too (otherwise [`Error::TrimNotConverged`] names the one
 /// that does not).
+/// In the ISA: [`trim_general_in`] with [`Isa`].
 pub fn trim_general<A: AeroModel + ModelChecks, const N: usize>(
     ac: &NonlinearAircraft<A>,
     spec: &GeneralTrim<N>,
     opts: &TrimOptions,
 ) -> Result<TrimResult> {
-    check_general(spec)?;
+    trim_general_in(ac, spec, opts, &Isa)
+}
+
+/// [`trim_general`] in the atmosphere `atm` (or a
+/// [`crate::model::atmosphere::FixedDensity`]): density, altitude and speed
+/// of sound at `spec.altitude` from it.
+pub fn trim_general_in<A: AeroModel + ModelChecks, M: Atmosphere, const N: usize>(
+    ac: &NonlinearAircraft<A>,
+    spec: &GeneralTrim<N>,
+    opts: &TrimOptions,
+    atm: &M,
+) -> Result<TrimResult> {
+    check_general(spec, atm)?;
     if !spec.free.contains(&TrimVariable::Airspeed) {
         ac.aero.check_airspeed(spec.point.airspeed)?;
     }
-    let (setup, par) = general_setup(spec, opts);
-    solve(ac, spec.altitude, &setup, &par, opts, None)
+    let (setup, par) = general_setup(spec, opts, atm);
+    solve(ac, atm, spec.altitude, &setup, &par, opts, None)
 }
 
-pub(super) fn general_setup<const N: usize>(
+pub(super) fn general_setup<M: Atmosphere, const N: usize>(
     spec: &GeneralTrim<N>,
     opts: &TrimOptions,
+    atm: &M,
 ) -> (Setup<N>, Params<f64>) {
     let mut base = spec.point;
     if let Some(s) = &opts.start {
@@ -117,7 +134,7 @@ pub(super) fn general_setup<const N: usize>(
             speed: base.airspeed,
             gamma: spec.gamma,
             load_factor: 1.0,
-            rho: atmosphere::density(spec.altitude),
+            air: atm.ambient(spec.altitude),
         },
     )
 }

@@ -110,12 +110,13 @@ pub use condition::{
     Constraint, Coordination, FlightCondition, Maneuver, TrimPoint, TrimVariable, TurnSpec,
 };
 pub use equations::climb_rate;
-pub use general::{trim_general, GeneralTrim};
+pub use general::{trim_general, trim_general_in, GeneralTrim};
 pub use result::{
     Convergence, ReferenceQuantities, Residuals, TrimOptions, TrimResult, MAX_RESIDUALS,
 };
 pub use tangents::{
-    free_variables, tangent, tangent_general, trim_jacobian, unknowns, Parameter, TrimTangent,
+    free_variables, tangent, tangent_general, tangent_in, trim_jacobian, unknowns, Parameter,
+    TrimTangent,
 };
 pub use turn::coordinated_turn_attitude;
 
@@ -124,7 +125,7 @@ use crate::aero::buildup::{ModelChecks, NonlinearAircraft};
 use crate::error::Error;
 use crate::error::Result;
 use crate::model::aerodynamics::AeroModel;
-use crate::model::atmosphere;
+use crate::model::atmosphere::{Atmosphere, Isa};
 use equations::{build, Built, Params, RowScale, Setup};
 use nalgebra::SVector;
 use newton::newton;
@@ -143,52 +144,70 @@ fn at_most(a: f64, b: f64) -> bool {
     a <= b
 }
 
-/// Trim a nonlinear aircraft at a flight condition (see the module docs for
-/// the unknowns and equations of each [`Maneuver`]).
+/// Trim a nonlinear aircraft at a flight condition in the ISA (see the
+/// module docs for the unknowns and equations of each [`Maneuver`]):
+/// [`trim_in`] with [`Isa`].
 pub fn trim<A: AeroModel + ModelChecks>(
     ac: &NonlinearAircraft<A>,
     cond: &FlightCondition,
     opts: &TrimOptions,
 ) -> Result<TrimResult> {
-    cond.validate()?;
+    trim_in(ac, cond, opts, &Isa)
+}
+
+/// Trim a nonlinear aircraft at a flight condition in the atmosphere `atm`:
+/// the density, altitude and speed of sound of the air data are
+/// `atm.ambient(cond.altitude)` ([`Atmosphere`]); the condition's altitude
+/// is checked by `atm` ([`Atmosphere::check_altitude`]). With a
+/// [`crate::model::atmosphere::FixedDensity`] the air data have that
+/// density and no altitude or speed of sound (the result records the
+/// condition's altitude). With [`Isa`] this is [`trim`], bit for bit.
+pub fn trim_in<A: AeroModel + ModelChecks, M: Atmosphere>(
+    ac: &NonlinearAircraft<A>,
+    cond: &FlightCondition,
+    opts: &TrimOptions,
+    atm: &M,
+) -> Result<TrimResult> {
+    cond.validate_in(atm)?;
     // the air data have no derivative at (or near) zero airspeed
     ac.aero.check_airspeed(cond.airspeed)?;
     let start = opts.start.unwrap_or_default();
-    let (built, par) = build(cond, ac.g, &start, opts.start.is_none());
+    let air = atm.ambient(cond.altitude);
+    let (built, par) = build(cond, air, ac.g, &start, opts.start.is_none());
     // the condition goes into the result where it is built (setting it
     // afterwards moved the whole result once more)
     let c = Some(*cond);
     match built {
-        Built::S3(s) => solve(ac, cond.altitude, &s, &par, opts, c),
-        Built::S7(s) => solve(ac, cond.altitude, &s, &par, opts, c),
+        Built::S3(s) => solve(ac, atm, cond.altitude, &s, &par, opts, c),
+        Built::S7(s) => solve(ac, atm, cond.altitude, &s, &par, opts, c),
         Built::S8(s) => {
             // a coordinated turn of given rate: first in reduced form, six
             // unknowns with `phi`, `theta` from the turn's kinematic
             // constraints in closed form; the full form of eight unknowns
             // (from the start as given) when that fails
             if let Some((r, par_r)) = reduced_turn(&s, &par, ac.g) {
-                if let Ok(t) = solve(ac, cond.altitude, &r, &par_r, opts, c) {
+                if let Ok(t) = solve(ac, atm, cond.altitude, &r, &par_r, opts, c) {
                     return Ok(t);
                 }
             }
-            solve(ac, cond.altitude, &s, &par, opts, c)
+            solve(ac, atm, cond.altitude, &s, &par, opts, c)
         }
     }
 }
 
-fn solve<A: AeroModel + ModelChecks, const N: usize>(
+fn solve<A: AeroModel + ModelChecks, M: Atmosphere, const N: usize>(
     ac: &NonlinearAircraft<A>,
+    atm: &M,
     altitude: f64,
     setup: &Setup<N>,
     par: &Params<f64>,
     opts: &TrimOptions,
     condition: Option<FlightCondition>,
 ) -> Result<TrimResult> {
-    // `par.rho` is the density at `altitude` (set up with it), so only the
+    // `par.air` is the air at `altitude` (set up with it), so only the
     // check remains
-    atmosphere::check_altitude(altitude)?;
-    let rho = par.rho;
-    let rigid = ac.at_density(rho);
+    atm.check_altitude(altitude)?;
+    let rigid = ac.in_air(par.air);
     let sc = RowScale::of(&ac.mass)?;
     let mut z0 = SVector::<f64, N>::zeros();
     for i in 0..N {
@@ -196,7 +215,16 @@ fn solve<A: AeroModel + ModelChecks, const N: usize>(
     }
     let solved = newton(&rigid, &sc, setup, par, z0, opts)?;
     finish(
-        ac, &rigid, &sc, setup, par, altitude, rho, solved, opts, condition,
+        ac,
+        &rigid,
+        &sc,
+        setup,
+        par,
+        altitude,
+        atm.one_sided(altitude),
+        solved,
+        opts,
+        condition,
     )
 }
 

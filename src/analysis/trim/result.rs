@@ -14,8 +14,7 @@ use crate::aero::buildup::{ModelChecks, NonlinearAircraft};
 use crate::aero::stability_derivatives::Reference;
 use crate::analysis::linearize::{linearize_aircraft, Linearization};
 use crate::error::{Error, Result};
-use crate::model::aerodynamics::{AeroModel, AirData, N_CONTROLS};
-use crate::model::atmosphere;
+use crate::model::aerodynamics::{AeroModel, AirData, Ambient, N_CONTROLS};
 use crate::model::equations::{residual, row, InputVector, RigidAircraft, StateVector, N_STATES};
 use crate::model::kinematics::{check_theta, EulerTrig};
 use crate::model::scalar::sin_cos;
@@ -163,10 +162,15 @@ pub struct ReferenceQuantities {
 pub struct TrimResult {
     /// The condition (`None` for a [`GeneralTrim`]).
     pub condition: Option<FlightCondition>,
-    /// Altitude (m).
+    /// Altitude (m) of the condition.
     pub altitude: f64,
     /// Air density there (kg/m^3).
     pub rho: f64,
+    /// The ambient air the model was trimmed in: density `rho`, and in an
+    /// atmosphere the altitude and its speed of sound (m/s); at a
+    /// [`crate::model::atmosphere::FixedDensity`] no altitude and no speed
+    /// of sound. The linearization at this trim uses the same air.
+    pub air: Ambient<f64>,
     /// Flight-path angle of the condition (rad).
     pub gamma: f64,
     /// The trimmed state `x = (U, V, W, p, q, r, phi, theta, psi)`.
@@ -240,7 +244,7 @@ impl TrimResult {
         &self,
         ac: &NonlinearAircraft<A>,
     ) -> Result<Linearization<N_STATES, N_CONTROLS>> {
-        linearize_aircraft(&ac.at_density(self.rho), &self.state, &self.controls)
+        linearize_aircraft(&ac.in_air(self.air), &self.state, &self.controls)
     }
 }
 
@@ -252,7 +256,7 @@ pub(super) fn finish<A: AeroModel + ModelChecks, const N: usize>(
     setup: &Setup<N>,
     par: &Params<f64>,
     altitude: f64,
-    rho: f64,
+    kink: Option<String>,
     solved: Solved<N>,
     opts: &TrimOptions,
     condition: Option<FlightCondition>,
@@ -293,13 +297,13 @@ pub(super) fn finish<A: AeroModel + ModelChecks, const N: usize>(
         };
         res.push(row::NAMES[i], unit, f[i]);
     }
-    let air = AirData {
-        v: p.velocity(),
-        omega: Vector3::new(x[3], x[4], x[5]),
-        v_dot: Vector3::zeros(),
-        controls: u,
-        rho,
-    };
+    let air = AirData::new(
+        p.velocity(),
+        Vector3::new(x[3], x[4], x[5]),
+        Vector3::zeros(),
+        u,
+        par.air,
+    );
     let has = |c: Constraint| setup.eqs.contains(&c);
     let climb = climb_rate_trig(&x, &trig) - p.airspeed * sin_cos(par.gamma).0;
     if has(Constraint::ClimbRate) || setup.theta_from_gamma || setup.turn_attitude {
@@ -353,16 +357,14 @@ pub(super) fn finish<A: AeroModel + ModelChecks, const N: usize>(
     ac.limits.check(&u)?;
     rigid.aero.check_domain(&air)?;
     let mut one_sided = rigid.aero.one_sided(&air);
-    if atmosphere::on_kink(altitude) {
-        one_sided.push(
-            "altitude = 11000 m is on the tropopause: density derivative one-sided (from below)"
-                .into(),
-        );
+    if let Some(note) = kink {
+        one_sided.push(note);
     }
     Ok(TrimResult {
         condition,
         altitude,
-        rho,
+        rho: par.air.rho,
+        air: par.air,
         gamma: par.gamma,
         state: x,
         xdot: xd,

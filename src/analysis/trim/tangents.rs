@@ -13,7 +13,7 @@ use crate::aero::buildup::NonlinearAircraft;
 use crate::analysis::linearize::{jacobian_of, seed, values};
 use crate::error::{Error, Result};
 use crate::model::aerodynamics::AeroModel;
-use crate::model::atmosphere;
+use crate::model::atmosphere::{Atmosphere, Isa};
 use crate::model::equations::{InputVector, StateVector};
 use nalgebra::{SMatrix, SVector};
 use num_dual::{Dual64, DualSVec64};
@@ -23,7 +23,8 @@ use num_dual::{Dual64, DualSVec64};
 pub enum Parameter {
     /// Airspeed (m/s).
     Speed,
-    /// Altitude (m), through the density.
+    /// Altitude (m), through the density and the speed of sound of the
+    /// atmosphere.
     Altitude,
     /// Flight-path angle (rad).
     Gamma,
@@ -54,31 +55,46 @@ pub struct TrimTangent {
 /// The tangent of a trim with respect to a parameter of its condition, by
 /// the implicit-function theorem: `dz/dp = -(dG/dz)^-1 dG/dp` with `G` the
 /// scaled equations of the trim, `dG/dz` from `DualSVec64<N>` and `dG/dp`
-/// from `Dual64` (for the altitude, through `drho/dh` of the ISA, one-sided
-/// at 11000 m). A parameter that is not given by the condition (the turn
-/// rate of a bank-given turn, say) is [`Error::InvalidParameter`].
+/// from `Dual64` (for the altitude, through `drho/dh` and `da/dh` of the
+/// ISA, one-sided at 11000 m). A parameter that is not given by the
+/// condition (the turn rate of a bank-given turn, say) is
+/// [`Error::InvalidParameter`]. For a trim made in another atmosphere use
+/// [`tangent_in`] with it.
 pub fn tangent<A: AeroModel>(
     ac: &NonlinearAircraft<A>,
     result: &TrimResult,
     parameter: Parameter,
 ) -> Result<TrimTangent> {
+    tangent_in(ac, result, parameter, &Isa)
+}
+
+/// [`tangent`] of a trim made in the atmosphere `atm` (`trim_in` with the
+/// same `atm`): the altitude tangent goes through `atm`'s density and speed
+/// of sound. At a fixed density (the result has no altitude in its air) the
+/// altitude is [`Error::InvalidParameter`]: the trim does not depend on it.
+pub fn tangent_in<A: AeroModel, M: Atmosphere>(
+    ac: &NonlinearAircraft<A>,
+    result: &TrimResult,
+    parameter: Parameter,
+    atm: &M,
+) -> Result<TrimTangent> {
     let cond = result.condition.ok_or_else(|| Error::InvalidParameter {
         field: "condition".into(),
         reason: "a general-form trim: use tangent_general with its spec".into(),
     })?;
-    let (built, mut par) = build(&cond, ac.g, &result.point, false);
+    let (built, mut par) = build(&cond, result.air, ac.g, &result.point, false);
     match built {
         Built::S3(s) => {
             fix_base(&mut par, &s, &result.point);
-            tangent_of(ac, result, &s, &par, parameter)
+            tangent_of(ac, result, &s, &par, parameter, atm)
         }
         Built::S7(s) => {
             fix_base(&mut par, &s, &result.point);
-            tangent_of(ac, result, &s, &par, parameter)
+            tangent_of(ac, result, &s, &par, parameter, atm)
         }
         Built::S8(s) => {
             fix_base(&mut par, &s, &result.point);
-            tangent_of(ac, result, &s, &par, parameter)
+            tangent_of(ac, result, &s, &par, parameter, atm)
         }
     }
 }
@@ -91,19 +107,19 @@ pub fn tangent_general<A: AeroModel, const N: usize>(
     result: &TrimResult,
     parameter: Parameter,
 ) -> Result<TrimTangent> {
-    check_general(spec)?;
+    check_general(spec, &Isa)?;
     let opts = TrimOptions {
         start: Some(result.point),
         ..TrimOptions::default()
     };
-    let (setup, par) = general_setup(spec, &opts);
+    let (setup, par) = general_setup(spec, &opts, &Isa);
     if parameter == Parameter::LoadFactor {
         return Err(Error::InvalidParameter {
             field: "load_factor".into(),
             reason: "a general-form trim has no load-factor parameter".into(),
         });
     }
-    tangent_of(ac, result, &setup, &par, parameter)
+    tangent_of(ac, result, &setup, &par, parameter, &Isa)
 }
 
 fn fix_base<const N: usize>(par: &mut Params<f64>, s: &Setup<N>, p: &TrimPoint) {
@@ -112,12 +128,13 @@ fn fix_base<const N: usize>(par: &mut Params<f64>, s: &Setup<N>, p: &TrimPoint) 
     }
 }
 
-fn tangent_of<A: AeroModel, const N: usize>(
+fn tangent_of<A: AeroModel, M: Atmosphere, const N: usize>(
     ac: &NonlinearAircraft<A>,
     result: &TrimResult,
     setup: &Setup<N>,
     par: &Params<f64>,
     parameter: Parameter,
+    atm: &M,
 ) -> Result<TrimTangent> {
     let invalid = |why: &str| Error::InvalidParameter {
         field: format!("{parameter:?}"),
@@ -148,9 +165,14 @@ fn tangent_of<A: AeroModel, const N: usize>(
         Parameter::LoadFactor if setup.rule == Rule::None => {
             return Err(invalid("the load factor is not given in this condition"))
         }
+        Parameter::Altitude if result.air.altitude.is_none() => {
+            return Err(invalid(
+                "a trim at a fixed density does not depend on the altitude",
+            ))
+        }
         _ => {}
     }
-    let rigid = ac.at_density(result.rho);
+    let rigid = ac.in_air(result.air);
     let sc = RowScale::of(&ac.mass)?;
     let mut z = SVector::<f64, N>::zeros();
     for i in 0..N {
@@ -169,7 +191,7 @@ fn tangent_of<A: AeroModel, const N: usize>(
         Parameter::Bank => p1.base.phi += one,
         Parameter::Sideslip => p1.base.beta += one,
         Parameter::LoadFactor => p1.load_factor += one,
-        Parameter::Altitude => p1.rho = atmosphere::density(Dual64::from_re(result.altitude) + one),
+        Parameter::Altitude => p1.air = atm.ambient(Dual64::from_re(result.altitude) + one),
     }
     let gp = equations(&rigid, &sc, setup, &p1, &zc).map(|g| g.eps);
     let dz = solve_linear(jz, -gp).ok_or_else(|| Error::TrimNotConverged {
@@ -215,9 +237,14 @@ pub fn trim_jacobian<A: AeroModel, const N: usize>(
     z: &SVector<f64, N>,
 ) -> Result<(SVector<f64, N>, SMatrix<f64, N, N>)> {
     cond.validate()?;
-    let (built, par) = build(cond, ac.g, &TrimPoint::default(), false);
-    let rho = atmosphere::density_checked(cond.altitude)?;
-    let rigid = ac.at_density(rho);
+    let (built, par) = build(
+        cond,
+        Isa.ambient(cond.altitude),
+        ac.g,
+        &TrimPoint::default(),
+        false,
+    );
+    let rigid = ac.at_altitude(cond.altitude)?;
     let sc = RowScale::of(&ac.mass)?;
     let pd = par.lifted::<DualSVec64<N>>();
     let go = |eqs: SVector<DualSVec64<N>, N>| (values(&eqs), jacobian_of(&eqs));
@@ -252,6 +279,7 @@ pub fn trim_jacobian<A: AeroModel, const N: usize>(
 pub fn free_variables(cond: &FlightCondition) -> Vec<TrimVariable> {
     let (built, _) = build(
         cond,
+        Isa.ambient(cond.altitude),
         crate::model::gravity::STANDARD_GRAVITY,
         &TrimPoint::default(),
         false,

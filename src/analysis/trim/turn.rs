@@ -194,6 +194,7 @@ mod tests {
     use super::*;
     use crate::analysis::trim::equations::{build, climb_rate_trig, lateral_load, Built};
     use crate::analysis::trim::{random, solve, trim, FlightCondition, TrimOptions, TrimPoint};
+    use crate::model::atmosphere::{Atmosphere, Isa};
     use nalgebra::{Matrix2, Vector2, Vector3};
 
     /// [`coordinated_turn_attitude`] against the two constraints it solves
@@ -378,15 +379,21 @@ mod tests {
         }
         let mut trimmed = 0;
         for (n, cond) in conds.iter().enumerate() {
-            let (built, par) = build(cond, ac.g, &TrimPoint::default(), false);
+            let (built, par) = build(
+                cond,
+                Isa.ambient(cond.altitude),
+                ac.g,
+                &TrimPoint::default(),
+                false,
+            );
             let Built::S8(s8) = built else {
                 panic!("case {n}: not an eight-unknown turn")
             };
             let (s6, par6) =
                 reduced_turn(&s8, &par, ac.g).expect("a coordinated turn of given rate");
             let c = Some(*cond);
-            let full = solve(&ac, cond.altitude, &s8, &par, &opts, c);
-            let reduced = solve(&ac, cond.altitude, &s6, &par6, &opts, c);
+            let full = solve(&ac, &Isa, cond.altitude, &s8, &par, &opts, c);
+            let reduced = solve(&ac, &Isa, cond.altitude, &s6, &par6, &opts, c);
             let (full, reduced) = match (full, reduced) {
                 (Ok(f), Ok(r)) => (f, r),
                 (Err(f), Err(_)) => {
@@ -459,17 +466,17 @@ mod tests {
             max_iterations: 2,
             ..TrimOptions::default()
         };
-        let (built, par) = build(&cond, ac.g, &start, false);
+        let (built, par) = build(&cond, Isa.ambient(cond.altitude), ac.g, &start, false);
         let Built::S8(s8) = built else {
             panic!("not an eight-unknown turn")
         };
         let (s6, par6) = reduced_turn(&s8, &par, ac.g).unwrap();
         let c = Some(cond);
         assert!(
-            solve(&ac, cond.altitude, &s6, &par6, &opts, c).is_err(),
+            solve(&ac, &Isa, cond.altitude, &s6, &par6, &opts, c).is_err(),
             "this start no longer makes the reduced form fail: the test needs another"
         );
-        let full = solve(&ac, cond.altitude, &s8, &par, &opts, c).unwrap();
+        let full = solve(&ac, &Isa, cond.altitude, &s8, &par, &opts, c).unwrap();
         let t = trim(&ac, &cond, &opts).unwrap();
         assert_eq!(t.point, full.point);
         assert_eq!(t.iterations, full.iterations);
