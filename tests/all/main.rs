@@ -5,6 +5,7 @@
 
 mod common;
 
+mod air_data;
 mod aircraft_file;
 mod atmosphere;
 mod bad_inputs;
