@@ -1,5 +1,5 @@
 //! The teaching examples `decoupling`, `verify_hand`, `inertia_coupling`,
-//! `general_pole` and `pull_up` run, exit with success, and print the lines
+//! `general_pole`, `pull_up` and `mach_thrust` run, exit with success, and print the lines
 //! a student is told to look at, with the right values.
 //!
 //! Each example is run as `cargo run --release --quiet --example NAME`.
@@ -156,4 +156,49 @@ fn pull_up_lists_the_q0_entries_with_errata_e3_e4_e5() {
     assert_eq!(exact, Some(-0.15), "{kin}");
     let th = number_after(line(&out, "theta0' ="), "theta0' =");
     assert_eq!(th, 0.15);
+}
+
+/// `mach_thrust`: at each trim the printed Mach number is the airspeed over
+/// the speed of sound of the ISA formula `sqrt(1.4 R T(h))` (hot day: `T +
+/// 20 K`), and the printed thrust is the model's formula `dT T0 (rho /
+/// 1.225) (1 - k M)` at the printed throttle, density and Mach; the density
+/// is the ISA's (hot day: the ISA pressure over `R (T + 20)`), and a fixed
+/// density, which has no Mach number, is refused.
+#[test]
+fn mach_thrust_trims_with_the_thrust_of_its_mach_number() {
+    let out = run("mach_thrust");
+    let r_air = 287.05287;
+    let (t0, k) = (8000.0, 0.5);
+    let mut machs = Vec::new();
+    for (label, h, dt_temp) in [
+        ("ISA: h = 0 ", 0.0, 0.0),
+        ("ISA: h = 6000 ", 6000.0, 0.0),
+        ("hot day: h = 3000 ", 3000.0, 20.0),
+    ] {
+        let l = line(&out, label);
+        let t_isa: f64 = 288.15 - 0.0065 * h;
+        let t = t_isa + dt_temp;
+        let a = (1.4 * r_air * t).sqrt();
+        let rho_isa = 1.225 * (t_isa / 288.15).powf(4.25588);
+        // the ISA pressure rho_isa R T_isa at temperature t
+        let rho = rho_isa * t_isa / t;
+        let mach = number_after(l, "mach =");
+        let dt = number_after(l, "dT =");
+        let thrust = number_after(l, "thrust =");
+        assert!((number_after(l, "rho =") - rho).abs() < 1e-11, "{l}");
+        assert!((number_after(l, "a =") - a).abs() < 1e-9, "{l}");
+        assert!((mach - 100.0 / a).abs() < 1e-11, "{l}");
+        let formula = dt * t0 * (rho / 1.225) * (1.0 - k * mach);
+        assert!((thrust - formula).abs() < 1e-7 * formula, "{l}: {formula}");
+        assert!(dt > 0.0 && dt < 1.0, "{l}");
+        machs.push(mach);
+    }
+    // higher: colder, a lower speed of sound, a higher Mach number; the
+    // hot day at 3000 m is warmer than the ISA sea level (288.65 K)
+    assert!(machs[1] > machs[0] && machs[2] < machs[0], "{machs:?}");
+    assert!(line(&out, "fixed density:").contains("no trim"), "{out}");
+    assert!(
+        line(&out, "fixed density:").contains("speed_of_sound"),
+        "{out}"
+    );
 }

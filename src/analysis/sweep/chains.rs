@@ -68,7 +68,7 @@ pub fn sweep_point_near<A: AeroModel + ModelChecks>(
         ..TrimOptions::default()
     };
     let t = trim(ac, &FlightCondition::level(v, h), &opts)?;
-    let lin = linearize_rigid_fast(&ac.at_density(t.rho), &t.state, &t.controls)?;
+    let lin = linearize_rigid_fast(&ac.in_air(t.air), &t.state, &t.controls)?;
     let (lon, lat) = blocks(&lin.a);
     let p = PointResult {
         alpha: t.alpha,
