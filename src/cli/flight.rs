@@ -10,10 +10,11 @@ use crate::analysis::chapter::{
 use crate::analysis::eigen::eigenvalues;
 use crate::analysis::extract::derivative_aircraft;
 use crate::analysis::sweep::{csv_header, csv_row, json_row, sweep, Range};
-use crate::analysis::trim::{trim, FlightCondition, TrimOptions, TrimResult};
+use crate::analysis::trim::{trim, trim_in, FlightCondition, TrimOptions, TrimResult};
 use crate::error::{Error, Result};
 use crate::io::aircraft_file::buildup;
 use crate::io::report::NamedSystem;
+use crate::model::atmosphere::FixedDensity;
 use crate::model::equations::{input, row, state};
 use clap::Args;
 use std::fmt::Write as _;
@@ -57,11 +58,49 @@ pub struct FlightArgs {
     /// `linearize`, `modes` and `plot poles` only (elsewhere a usage error).
     #[arg(long)]
     pub twelve_state: bool,
+    /// A fixed air density (kg/m^3) instead of the ISA density of
+    /// --altitude, for `trim` and `linearize` of a nonlinear aircraft (the
+    /// model's air data then have no altitude or speed of sound).
+    #[arg(long, allow_negative_numbers = true)]
+    pub density: Option<f64>,
 }
 
 impl FlightArgs {
+    /// The fixed density of `--density`, validated
+    /// ([`FixedDensity::new`]; the error names `--density`), or `None` for
+    /// the ISA.
+    pub fn fixed_density(&self) -> Result<Option<FixedDensity>> {
+        self.density
+            .map(|rho| {
+                FixedDensity::new(rho).map_err(|e| match e {
+                    Error::OutOfRange { value, reason, .. } => Error::OutOfRange {
+                        field: "--density".into(),
+                        value,
+                        reason,
+                    },
+                    e => e,
+                })
+            })
+            .transpose()
+    }
+
+    /// `--density` refused by a command that keeps the ISA.
+    pub fn refuse_density(&self, command: &str) -> Result<()> {
+        match self.density {
+            Some(_) => Err(Error::InvalidParameter {
+                field: "--density".into(),
+                reason: format!("`{command}` uses the ISA density of --altitude; a fixed density is for `trim` and `linearize` (9-state)"),
+            }),
+            None => Ok(()),
+        }
+    }
+
     /// The flight condition; more than one manoeuvre is an error naming them.
     pub fn condition(&self) -> Result<FlightCondition> {
+        if self.twelve_state {
+            // the 12-state model has the density follow the altitude
+            self.refuse_density("--twelve-state")?;
+        }
         let given: Vec<&str> = [
             ("--turn-rate", self.turn_rate.is_some()),
             ("--bank", self.bank.is_some()),
@@ -165,6 +204,7 @@ impl FlightArgs {
             || self.sideslip.is_some()
             || self.zero_sideslip
             || self.twelve_state
+            || self.density.is_some()
     }
 }
 
@@ -245,14 +285,27 @@ fn check_speed(ac: &NonlinearAircraft<BuildUp>, cond: &FlightCondition) -> Resul
     })
 }
 
+/// The trim in the ISA, or at a fixed density when one is given.
+fn trim_at(
+    ac: &NonlinearAircraft<BuildUp>,
+    cond: &FlightCondition,
+    density: Option<FixedDensity>,
+) -> Result<TrimResult> {
+    match density {
+        Some(d) => trim_in(ac, cond, &TrimOptions::default(), &d),
+        None => trim(ac, cond, &TrimOptions::default()),
+    }
+}
+
 /// Trim and the text or JSON of the result.
 pub fn trim_output(
     ac: &NonlinearAircraft<BuildUp>,
     cond: &FlightCondition,
+    density: Option<FixedDensity>,
     json: bool,
 ) -> Result<String> {
     check_speed(ac, cond)?;
-    let t = trim(ac, cond, &TrimOptions::default())?;
+    let t = trim_at(ac, cond, density)?;
     Ok(if json {
         format!("{}\n", trim_json(ac, &t))
     } else {
@@ -348,10 +401,11 @@ pub fn trim_text(ac: &NonlinearAircraft<BuildUp>, t: &TrimResult) -> String {
 pub fn linearize_at_trim(
     ac: &NonlinearAircraft<BuildUp>,
     cond: &FlightCondition,
+    density: Option<FixedDensity>,
     json: bool,
 ) -> Result<String> {
     check_speed(ac, cond)?;
-    let t = trim(ac, cond, &TrimOptions::default())?;
+    let t = trim_at(ac, cond, density)?;
     let lin = t.linearize(ac)?;
     let da = derivative_aircraft(ac, &t)?;
     let sc = ChapterScaling::of(&da);

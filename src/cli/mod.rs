@@ -314,7 +314,8 @@ impl Command {
                 )?;
                 let ac = flight::load_nonlinear(&a.file)?;
                 let cond = a.flight.condition()?;
-                flight::trim_output(&ac, &cond, a.format == OutputFormat::Json)
+                let density = a.flight.fixed_density()?;
+                flight::trim_output(&ac, &cond, density, a.format == OutputFormat::Json)
             }
             Command::Sweep(a) => flight::sweep_cmd(a),
             Command::Derivatives(a) => {
@@ -322,6 +323,7 @@ impl Command {
                     &a.flight,
                     "the stability derivatives are those of the chapter's 9-state form (2.65-2.89)",
                 )?;
+                a.flight.refuse_density("derivatives")?;
                 let ac = flight::load_nonlinear(&a.file)?;
                 let cond = a.flight.condition()?;
                 flight::derivatives_cmd(&ac, &cond, a.out.as_deref())
@@ -382,6 +384,7 @@ pub fn derivative_or_trimmed(
 ) -> Result<DerivativeAircraft> {
     if let Some(p) = file {
         if flight::is_nonlinear_file(p) {
+            fl.refuse_density("this command")?;
             let ac = flight::load_nonlinear(p)?;
             let cond = fl.condition()?;
             let t = crate::analysis::trim::trim(
@@ -426,9 +429,12 @@ pub fn linearize(args: &LinearizeArgs) -> Result<String> {
                     _ => flight::linearize12_at_trim(&ac, &cond, false),
                 };
             }
+            let density = args.flight.fixed_density()?;
             return match args.format {
-                tools::LinearizeFormat::Json => flight::linearize_at_trim(&ac, &cond, true),
-                tools::LinearizeFormat::Text => flight::linearize_at_trim(&ac, &cond, false),
+                tools::LinearizeFormat::Json => flight::linearize_at_trim(&ac, &cond, density, true),
+                tools::LinearizeFormat::Text => {
+                    flight::linearize_at_trim(&ac, &cond, density, false)
+                }
                 _ => Err(Error::InvalidParameter {
                     field: "--format".into(),
                     reason: "the export formats are for a derivative aircraft; write one with `flightlin derivatives FILE ... --out D.toml` and linearize that".into(),
@@ -492,6 +498,7 @@ pub fn default_run() -> Result<String> {
             sideslip: None,
             zero_sideslip: false,
             twelve_state: false,
+            density: None,
         },
     })?);
     Ok(s)
