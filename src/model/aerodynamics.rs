@@ -42,7 +42,7 @@
 //! literal as written before these fields no longer compiles).
 //!
 //! The altitude and the speed of sound are scalars `D` like the density:
-//! in the 12-state model ([`crate::analysis::position`]) the altitude is a
+//! in the 12-state model (`analysis::position`) the altitude is a
 //! state, and the density and speed of sound follow it inside the
 //! Jacobian; in the altitude tangent of a trim they carry `d/dh`.
 

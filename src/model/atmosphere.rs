@@ -154,7 +154,7 @@ pub fn density_checked(h: f64) -> Result<f64> {
 /// pure and generic over the scalar so that density and speed of sound can
 /// vary with altitude inside a Jacobian (the 12-state model, the altitude
 /// tangent of a trim). The trims, linearizations and sweeps of a nonlinear
-/// aircraft take one (`trim_in` and friends in [`crate::analysis::trim`]);
+/// aircraft take one (`trim_in` and friends in `analysis::trim`);
 /// their forms without it use [`Isa`].
 ///
 /// ```
