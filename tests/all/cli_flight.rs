@@ -481,3 +481,82 @@ fn sweep_to_stdout_writes_in_chunks_not_all_at_once() {
     assert!(text.len() > 500_000, "{} bytes", text.len());
     assert!(out.largest <= 1 << 16, "a write of {} bytes", out.largest);
 }
+
+/// `--density` trims at that density: at the ISA density of 1000 m the same
+/// trim as `--altitude 1000` (to rounding); a bad density is a usage error
+/// naming `--density`, and commands that keep the ISA refuse it.
+#[test]
+fn trim_at_a_fixed_density_and_its_errors() {
+    let alpha = |args: &[&str]| {
+        let (code, out, err) = run(args);
+        assert_eq!(code, 0, "{err}");
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        v["state"]["alpha"].as_f64().unwrap()
+    };
+    let rho = format!("{}", flightlin::model::atmosphere::density(1000.0f64));
+    let isa = alpha(&[
+        "trim",
+        "aircraft/trainer.toml",
+        "--speed",
+        "60",
+        "--altitude",
+        "1000",
+        "--format",
+        "json",
+    ]);
+    let fixed = alpha(&[
+        "trim",
+        "aircraft/trainer.toml",
+        "--speed",
+        "60",
+        "--density",
+        &rho,
+        "--format",
+        "json",
+    ]);
+    assert!((isa - fixed).abs() < 1e-13, "{isa} {fixed}");
+    for bad in ["nan", "-1", "0", "5"] {
+        let (code, _, err) = run(&[
+            "trim",
+            "aircraft/trainer.toml",
+            "--speed",
+            "60",
+            "--density",
+            bad,
+        ]);
+        assert_ne!(code, 0, "{bad}");
+        assert!(err.contains("--density"), "{bad}: {err}");
+    }
+    let (code, _, err) = run(&[
+        "linearize",
+        "aircraft/trainer.toml",
+        "--speed",
+        "60",
+        "--density",
+        "1.0",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    for cmd in [
+        &[
+            "derivatives",
+            "aircraft/trainer.toml",
+            "--speed",
+            "60",
+            "--density",
+            "1.0",
+        ][..],
+        &[
+            "linearize",
+            "aircraft/trainer.toml",
+            "--speed",
+            "60",
+            "--density",
+            "1.0",
+            "--twelve-state",
+        ][..],
+    ] {
+        let (code, _, err) = run(cmd);
+        assert_ne!(code, 0, "{cmd:?}");
+        assert!(err.contains("--density"), "{cmd:?}: {err}");
+    }
+}
