@@ -43,12 +43,7 @@ pub fn format_number(x: f64, digits: Option<usize>) -> String {
     }
     match digits {
         None => {
-            let a = x.abs();
-            let s = if a == 0.0 || (1e-4..1e16).contains(&a) {
-                format!("{x}")
-            } else {
-                format!("{x:e}")
-            };
+            let s = shortest(x, 1e16);
             if s.contains(['.', 'e']) {
                 s
             } else {
@@ -56,26 +51,8 @@ pub fn format_number(x: f64, digits: Option<usize>) -> String {
             }
         }
         Some(n) => {
-            let p = n.max(1);
-            if x == 0.0 {
-                return "0".into();
-            }
-            let e = format!("{:.*e}", p - 1, x);
-            let (mant, exp) = e.split_once('e').unwrap_or((e.as_str(), "0"));
-            let exp: i32 = exp.parse().unwrap_or(0);
-            let trim = |s: &str| {
-                if s.contains('.') {
-                    s.trim_end_matches('0').trim_end_matches('.').to_string()
-                } else {
-                    s.to_string()
-                }
-            };
-            if exp < -4 || exp >= p as i32 {
-                format!("{}e{exp}", trim(mant))
-            } else {
-                let dec = (p as i32 - 1 - exp).max(0) as usize;
-                trim(&format!("{x:.dec$}"))
-            }
+            let p = n.max(1) as i32;
+            significant(x, n, |exp| exp < -4 || exp >= p)
         }
     }
 }
@@ -100,6 +77,42 @@ pub fn human(x: f64) -> String {
 /// zeros removed; zero as `0`; `NaN`, `inf`, `-inf` as is. A fixed-point
 /// integer part is never cut: `human_digits(123456.0, 4) == "123456"`.
 pub fn human_digits(x: f64, digits: usize) -> String {
+    significant(x, digits, |exp| !(-4..6).contains(&exp))
+}
+
+/// An angle for people: degrees first, radians beside, both by [`human`]:
+/// `human_angle(0.015328275558) == "0.878245 deg (0.0153283 rad)"`.
+/// `rad` in radians.
+pub fn human_angle(rad: f64) -> String {
+    format!("{} deg ({} rad)", human(rad.to_degrees()), human(rad))
+}
+
+/// A number as written in an error message: lossless (the shortest decimal
+/// that parses back to the same bits, so the value the user gave reads as
+/// given) and compact: fixed-point for magnitudes from `1e-4` to below
+/// `1e6`, else scientific without `+` or padding (`1e308`, `-1e9`,
+/// `1.5e-7`, not 300 digits); `NaN`, `inf`, `-inf` as is.
+pub fn compact(x: f64) -> String {
+    shortest(x, 1e6)
+}
+
+/// The shortest decimal that parses back to the same bits: fixed-point for
+/// magnitudes from `1e-4` to below `upper` (and zero), else scientific;
+/// `NaN`, `inf`, `-inf` as is.
+fn shortest(x: f64, upper: f64) -> String {
+    let a = x.abs();
+    if !x.is_finite() || a == 0.0 || (1e-4..upper).contains(&a) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
+/// `x` rounded to `digits` (at least 1) significant digits, trailing zeros
+/// removed: scientific where `scientific(exponent)` holds for the decimal
+/// exponent after rounding, else fixed-point; zero as `0`; `NaN`, `inf`,
+/// `-inf` as is.
+fn significant(x: f64, digits: usize, scientific: impl Fn(i32) -> bool) -> String {
     if !x.is_finite() {
         return format!("{x}");
     }
@@ -117,31 +130,10 @@ pub fn human_digits(x: f64, digits: usize) -> String {
             s.to_string()
         }
     };
-    if (-4..6).contains(&exp) {
+    if scientific(exp) {
+        format!("{}e{exp}", trim(mant))
+    } else {
         let dec = (p as i32 - 1 - exp).max(0) as usize;
         trim(&format!("{x:.dec$}"))
-    } else {
-        format!("{}e{exp}", trim(mant))
-    }
-}
-
-/// An angle for people: degrees first, radians beside, both by [`human`]:
-/// `human_angle(0.015328275558) == "0.878244 deg (0.0153283 rad)"`.
-/// `rad` in radians.
-pub fn human_angle(rad: f64) -> String {
-    format!("{} deg ({} rad)", human(rad.to_degrees()), human(rad))
-}
-
-/// A number as written in an error message: lossless (the shortest decimal
-/// that parses back to the same bits, so the value the user gave reads as
-/// given) and compact: fixed-point for magnitudes from `1e-4` to below
-/// `1e6`, else scientific without `+` or padding (`1e308`, `-1e9`,
-/// `1.5e-7`, not 300 digits); `NaN`, `inf`, `-inf` as is.
-pub fn compact(x: f64) -> String {
-    let a = x.abs();
-    if !x.is_finite() || a == 0.0 || (1e-4..1e6).contains(&a) {
-        format!("{x}")
-    } else {
-        format!("{x:e}")
     }
 }
