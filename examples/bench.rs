@@ -1,4 +1,4 @@
-//! Benchmark of the five workloads of `shared/bench/README.md` on the
+//! Benchmark of the five workloads of `benches/README.md` on the
 //! `trainer` aircraft (`aircraft/trainer.toml`):
 //!
 //! * W1: linearization `M, K, U, A, B` at the W2 trim (one-pass duals);
@@ -177,8 +177,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // every input of a timed trim goes through `black_box`: the options
     // are built from constants here, and with them visible to the
     // optimizer the W3 figure moved by 20 % with the shape of the timing
-    // closure alone (2.33 against 2.8 us, the same library code, fourth
-    // session); opaque, it is what a caller with options from elsewhere
+    // closure alone (2.33 against 2.8 us, the same library code); opaque, it is what a caller with options from elsewhere
     // sees
     let w2_ns = median_ns(
         || {

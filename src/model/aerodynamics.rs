@@ -38,8 +38,8 @@
 //! [`AirData::mach`] gives the Mach number when the speed of sound is known.
 //! A model that only reads `AirData` needs no change for these fields. Code
 //! that builds an `AirData` itself uses [`AirData::new`] (the struct is
-//! `#[non_exhaustive]`, so that later fields do not break it; a struct
-//! literal as written before these fields no longer compiles).
+//! `#[non_exhaustive]`, so that fields added later do not break such
+//! code; outside the crate it cannot be built with a struct literal).
 //!
 //! The altitude and the speed of sound are scalars `D` like the density:
 //! in the 12-state model (`analysis::position`) the altitude is a

@@ -41,7 +41,7 @@ pub fn re<D: Scalar>(x: D) -> f64 {
 /// -sin dx`; scalars with second derivatives take `x.sin_cos()`. The
 /// reason is speed: glibc's `sincos` saves and restores the rounding mode
 /// around every call (`stmxcsr`/`ldmxcsr`), which made it 12 ns against
-/// libm's 5.4 ns on the AMD EPYC (Zen 3) of the seventh session.
+/// libm's 5.4 ns on an AMD EPYC (Zen 3).
 ///
 /// At `x` exactly zero (a wings-level bank angle, a zero sideslip) there
 /// is no call at all: `sin 0 = 0` with derivative `cos 0 = 1` times that of

@@ -109,6 +109,65 @@ fn a_user_atmosphere_trims_at_its_own_density() {
     }
 }
 
+/// A sweep in a user atmosphere: each point is the trim in that atmosphere
+/// (the trainer's trims at the exponential atmosphere's densities), the
+/// ISA sweep is `sweep_in` with `Isa` bit for bit, and the two differ.
+#[test]
+fn a_sweep_runs_in_a_user_atmosphere() {
+    use flightlin::analysis::sweep::{sweep, sweep_in, Range, SweepPoint};
+    let ac = trainer();
+    let speeds = Range {
+        start: 50.0,
+        stop: 80.0,
+        count: 3,
+    };
+    let alts = Range {
+        start: 0.0,
+        stop: 6000.0,
+        count: 4,
+    };
+    let collect = |atm: Option<&Exponential>, warm: bool| {
+        let mut all: Vec<SweepPoint> = Vec::new();
+        let sink = |part: &[SweepPoint]| {
+            all.extend_from_slice(part);
+            Ok(())
+        };
+        let n = match atm {
+            Some(a) => sweep_in(&ac, &speeds, &alts, warm, 2, a, sink),
+            None => sweep_in(&ac, &speeds, &alts, warm, 2, &Isa, sink),
+        }
+        .unwrap();
+        assert_eq!(n, 12);
+        all
+    };
+    let mut isa = Vec::new();
+    sweep(&ac, &speeds, &alts, true, 2, |part: &[SweepPoint]| {
+        isa.extend_from_slice(part);
+        Ok(())
+    })
+    .unwrap();
+    assert_eq!(format!("{isa:?}"), format!("{:?}", collect(None, true)));
+    for warm in [true, false] {
+        let own = collect(Some(&Exponential), warm);
+        for (p, q) in own.iter().zip(isa.iter()) {
+            let r = p.result.as_ref().unwrap();
+            let c = FlightCondition::level(p.speed, p.altitude);
+            let t = trim_in(&ac, &c, &TrimOptions::default(), &Exponential).unwrap();
+            assert!(
+                (r.alpha - t.alpha).abs() <= 1e-10,
+                "{} {}",
+                r.alpha,
+                t.alpha
+            );
+            assert!((r.dt - t.controls[0]).abs() <= 1e-10);
+            // the ISA and the exponential densities differ (1.225 and 1.2
+            // kg/m^3 at sea level)
+            let s = q.result.as_ref().unwrap();
+            assert!((r.dt - s.dt).abs() > 1e-6, "{} {}", r.dt, s.dt);
+        }
+    }
+}
+
 #[test]
 fn the_altitude_tangent_follows_the_atmosphere() {
     let ac = trainer();

@@ -1,4 +1,4 @@
-//! The catalogue of bad inputs (issue 6, item 1): for every bad input, the
+//! The catalogue of bad inputs: for every bad input, the
 //! `flightlin` binary (run in a fresh temporary directory) and the library
 //! function behind it must both refuse it.
 //!

@@ -15,7 +15,6 @@ use num_dual::Dual64;
 use proptest::prelude::*;
 
 const TRAINER: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/aircraft/trainer.toml");
-const BENCH_JSON: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/bench/trainer.json");
 
 fn trainer() -> NonlinearAircraft<BuildUp> {
     load(TRAINER).unwrap()
@@ -126,11 +125,8 @@ fn gain(c: &Coefficient, factors: &[(Variable, u8)]) -> Option<f64> {
 
 #[test]
 fn trainer_file_has_exactly_the_bench_numbers() {
-    let Ok(text) = std::fs::read_to_string(BENCH_JSON) else {
-        eprintln!("skipped: {BENCH_JSON} not found");
-        return;
-    };
-    let j: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let j: serde_json::Value =
+        serde_json::from_str(include_str!("../../benches/trainer.json")).unwrap();
     let num = |v: &serde_json::Value| v.as_f64().unwrap();
     let ac = trainer();
     assert_eq!(ac.name, "trainer");

@@ -2,7 +2,7 @@
 //! independent derivation: CasADi's symbolic (SX) Jacobians, generated and
 //! evaluated by the peer benchmark `benches/casadi/peer.py` (CasADi 3.8.2,
 //! form (a): `M`, `K`, `U` by CasADi's algorithmic differentiation of its own
-//! expression graph of the model of `shared/bench/README.md`, `A` and `B` by
+//! expression graph of the model of `benches/README.md`, `A` and `B` by
 //! CasADi's symbolic solve), written with 17 significant digits to
 //! `tests/data/casadi_w1_trainer.json` by `peer.py --dump`. No flightlin code
 //! produced those numbers: the model was written a second time in CasADi,

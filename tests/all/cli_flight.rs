@@ -1,5 +1,6 @@
 //! `trim`, `sweep`, `derivatives` and `linearize` at a trim, on the
-//! trainer of shared/bench (values of its README, three independent tools).
+//! benchmark's trainer (expected values of benches/README.md, three
+//! independent tools).
 
 use std::process::Command;
 
@@ -56,7 +57,7 @@ fn trim_json_matches_the_bench_w2_values() {
     ] {
         assert!(v["state"].get(k).is_some(), "state.{k}");
     }
-    // shared/bench/README.md, W2 (agreeing between three tools to 1e-13)
+    // benches/README.md, W2 (agreeing between three tools to 1e-13)
     let close = |a: f64, b: f64| (a - b).abs() < 1e-13;
     assert!(close(
         v["state"]["alpha"].as_f64().unwrap(),

@@ -1,4 +1,4 @@
-//! SIGINT during `flightlin sweep ... --out FILE` (issue 6, item 4): the
+//! SIGINT during `flightlin sweep ... --out FILE`: the
 //! sweep stops, removes its temporary file and exits with a non-zero
 //! status and a message; the directory then holds the complete output or
 //! nothing, never half a file nor a temporary file.

@@ -200,7 +200,7 @@ fn seeding() {
 }
 
 /// The trims the jet now drives (three unknowns) give the published W2
-/// values of `shared/bench/README.md` (agreeing between three tools to
+/// values of `benches/README.md` (agreeing between three tools to
 /// 1e-13).
 #[test]
 fn level_trim_with_jets_matches_the_published_values() {

@@ -1,5 +1,5 @@
-//! The text views for people (issue 20, item 1) and the error messages
-//! that say what is wrong (item 2): numbers by `flightlin::text::human`
+//! The text views for people and the error messages
+//! that say what is wrong: numbers by `flightlin::text::human`
 //! (6 significant digits, fixed-point from 1e-4 to below 1e6), angles in
 //! degrees beside radians, a unit on every value; error messages with
 //! compact numbers naming the bound violated; the JSON unchanged and

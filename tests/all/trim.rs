@@ -40,7 +40,7 @@ fn assert_converged(r: &TrimResult) {
 }
 
 // Expected values of the bench README ("Expected values (agreeing between
-// three independent tools to 1e-13)", ../shared/bench/README.md).
+// three independent tools to 1e-13)", benches/README.md).
 const W2_ALPHA: f64 = 1.532827555808268e-02;
 const W2_DE: f64 = 2.736584991925854e-02;
 const W2_DT: f64 = 4.710302326921375e-01;

@@ -7,9 +7,10 @@ use super::eigenvalues::{blocks, eigenvalues_with};
 use super::grid::{PointResult, Range, SweepPoint};
 use crate::aero::buildup::{ModelChecks, NonlinearAircraft};
 use crate::analysis::linearize::linearize_rigid_fast;
-use crate::analysis::trim::{trim, FlightCondition, TrimOptions, TrimPoint, TrimResult};
+use crate::analysis::trim::{trim_in, FlightCondition, TrimOptions, TrimPoint, TrimResult};
 use crate::error::{Error, Result};
 use crate::model::aerodynamics::AeroModel;
+use crate::model::atmosphere::{Atmosphere, Isa};
 use crate::model::equations::state;
 use rayon::prelude::*;
 
@@ -63,11 +64,26 @@ pub fn sweep_point_near<A: AeroModel + ModelChecks>(
     start: Option<TrimPoint>,
     guess: Option<&Guess>,
 ) -> Result<(TrimResult, PointResult)> {
+    sweep_point_near_in(ac, v, h, start, guess, &Isa)
+}
+
+/// [`sweep_point_near`] in the atmosphere `atm` (the trim's air data, and
+/// so the linearization's, are `atm.ambient(h)`; see
+/// [`crate::analysis::trim::trim_in`]). With [`Isa`] this is
+/// [`sweep_point_near`], bit for bit.
+pub fn sweep_point_near_in<A: AeroModel + ModelChecks, M: Atmosphere>(
+    ac: &NonlinearAircraft<A>,
+    v: f64,
+    h: f64,
+    start: Option<TrimPoint>,
+    guess: Option<&Guess>,
+    atm: &M,
+) -> Result<(TrimResult, PointResult)> {
     let opts = TrimOptions {
         start,
         ..TrimOptions::default()
     };
-    let t = trim(ac, &FlightCondition::level(v, h), &opts)?;
+    let t = trim_in(ac, &FlightCondition::level(v, h), &opts, atm)?;
     let lin = linearize_rigid_fast(&ac.in_air(t.air), &t.state, &t.controls)?;
     let (lon, lat) = blocks(&lin.a);
     let p = PointResult {
@@ -110,6 +126,19 @@ pub fn sweep_segment<A: AeroModel + ModelChecks>(
     k1: usize,
     warm: bool,
 ) -> Vec<SweepPoint> {
+    sweep_segment_in(ac, v, altitudes, k0, k1, warm, &Isa)
+}
+
+/// [`sweep_segment`] in the atmosphere `atm` ([`sweep_point_near_in`]).
+pub fn sweep_segment_in<A: AeroModel + ModelChecks, M: Atmosphere>(
+    ac: &NonlinearAircraft<A>,
+    v: f64,
+    altitudes: &Range,
+    k0: usize,
+    k1: usize,
+    warm: bool,
+    atm: &M,
+) -> Vec<SweepPoint> {
     let mut out = Vec::with_capacity(k1.saturating_sub(k0));
     // the trim points and eigenvalues of the last two points of the chain
     // (warm only), oldest first
@@ -118,9 +147,9 @@ pub fn sweep_segment<A: AeroModel + ModelChecks>(
         let h = altitudes.value(k);
         let r = if warm {
             let (start, guess) = predict(&last);
-            sweep_point_near(ac, v, h, start, guess.as_ref())
+            sweep_point_near_in(ac, v, h, start, guess.as_ref(), atm)
         } else {
-            sweep_point(ac, v, h, None)
+            sweep_point_near_in(ac, v, h, None, None, atm)
         };
         let result = match r {
             Ok((_, p)) => {
@@ -153,9 +182,20 @@ pub fn sweep_row<A: AeroModel + ModelChecks>(
     altitudes: &Range,
     warm: bool,
 ) -> Vec<SweepPoint> {
+    sweep_row_in(ac, v, altitudes, warm, &Isa)
+}
+
+/// [`sweep_row`] in the atmosphere `atm` ([`sweep_point_near_in`]).
+pub fn sweep_row_in<A: AeroModel + ModelChecks, M: Atmosphere>(
+    ac: &NonlinearAircraft<A>,
+    v: f64,
+    altitudes: &Range,
+    warm: bool,
+    atm: &M,
+) -> Vec<SweepPoint> {
     let mut out = Vec::with_capacity(altitudes.count);
     for (k0, k1) in segments(altitudes.count) {
-        out.extend(sweep_segment(ac, v, altitudes, k0, k1, warm));
+        out.extend(sweep_segment_in(ac, v, altitudes, k0, k1, warm, atm));
     }
     out
 }
@@ -185,10 +225,32 @@ pub fn sweep<A, F>(
     altitudes: &Range,
     warm: bool,
     chunk: usize,
+    sink: F,
+) -> Result<usize>
+where
+    A: AeroModel + ModelChecks + Sync,
+    F: FnMut(&[SweepPoint]) -> Result<()>,
+{
+    sweep_in(ac, speeds, altitudes, warm, chunk, &Isa, sink)
+}
+
+/// [`sweep`] in the atmosphere `atm`: every point's trim and linearization
+/// use `atm.ambient(h)` at its altitude `h` (m) ([`sweep_point_near_in`]),
+/// and each altitude of the grid is checked by `atm`
+/// ([`Atmosphere::check_altitude`]; a point outside it is recorded as
+/// failed, as with the ISA). With [`Isa`] this is [`sweep`], bit for bit.
+pub fn sweep_in<A, M, F>(
+    ac: &NonlinearAircraft<A>,
+    speeds: &Range,
+    altitudes: &Range,
+    warm: bool,
+    chunk: usize,
+    atm: &M,
     mut sink: F,
 ) -> Result<usize>
 where
     A: AeroModel + ModelChecks + Sync,
+    M: Atmosphere + Sync,
     F: FnMut(&[SweepPoint]) -> Result<()>,
 {
     speeds.validate("speed")?;
@@ -205,7 +267,7 @@ where
             .map(|i| {
                 let (row, s) = (i / per_row, i % per_row);
                 let (k0, k1) = segment(s, altitudes.count);
-                sweep_segment(ac, speeds.value(row), altitudes, k0, k1, warm)
+                sweep_segment_in(ac, speeds.value(row), altitudes, k0, k1, warm, atm)
             })
             .collect();
         for part in &parts {

@@ -18,7 +18,8 @@ mod grid;
 mod rows;
 
 pub use chains::{
-    sweep, sweep_point, sweep_point_near, sweep_row, sweep_segment, Guess, CHAIN_LENGTH,
+    sweep, sweep_in, sweep_point, sweep_point_near, sweep_point_near_in, sweep_row, sweep_row_in,
+    sweep_segment, sweep_segment_in, Guess, CHAIN_LENGTH,
 };
 pub use eigenvalues::{blocks, eigenvalues4, eigenvalues4_near, to_complex};
 pub use grid::{PointResult, Range, SweepPoint};

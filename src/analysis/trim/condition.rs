@@ -448,38 +448,70 @@ impl FlightCondition {
                 reason: reason.into(),
             })
         };
-        if !(self.airspeed.is_finite() && self.airspeed > 0.0) {
+        // the reason names the violated bound (or non-finiteness)
+        let half_pi = std::f64::consts::FRAC_PI_2;
+        let angle = |field: &str, v: f64| {
+            if below(v.abs(), half_pi) {
+                Ok(())
+            } else if v.is_nan() {
+                bad(
+                    field,
+                    v,
+                    "is not a number (NaN); must be within (-pi/2, pi/2) rad",
+                )
+            } else if v > 0.0 {
+                bad(
+                    field,
+                    v,
+                    "must be less than pi/2 = 1.5708 rad (90 deg), the vertical",
+                )
+            } else {
+                bad(
+                    field,
+                    v,
+                    "must be greater than -pi/2 = -1.5708 rad (-90 deg), the vertical",
+                )
+            }
+        };
+        if !self.airspeed.is_finite() {
             return bad(
                 "airspeed",
                 self.airspeed,
-                "must be finite and positive (m/s)",
+                "is not finite; must be a finite airspeed greater than 0 m/s",
             );
         }
-        atm.check_altitude(self.altitude)?;
-        let half_pi = std::f64::consts::FRAC_PI_2;
-        if !below(self.gamma.abs(), half_pi) {
-            return bad("gamma", self.gamma, "must be within (-pi/2, pi/2) rad");
+        if !(self.airspeed > 0.0) {
+            return bad("airspeed", self.airspeed, "must be greater than 0 m/s");
         }
+        atm.check_altitude(self.altitude)?;
+        angle("gamma", self.gamma)?;
         match self.maneuver {
             Maneuver::Straight => Ok(()),
             Maneuver::Turn { spec, .. } => match spec {
-                TurnSpec::TurnRate(r) if !r.is_finite() => {
-                    bad("turn_rate", r, "must be finite (rad/s)")
-                }
-                TurnSpec::Bank(p) if !below(p.abs(), half_pi) => {
-                    bad("bank", p, "must be within (-pi/2, pi/2) rad")
-                }
-                TurnSpec::LoadFactor(n) if !(n.is_finite() && n >= 1.0) => {
-                    bad("load_factor", n, "a turn needs a finite load factor n >= 1")
-                }
+                TurnSpec::TurnRate(r) if !r.is_finite() => bad(
+                    "turn_rate",
+                    r,
+                    "is not finite; must be a finite turn rate (rad/s)",
+                ),
+                TurnSpec::Bank(p) => angle("bank", p),
+                TurnSpec::LoadFactor(n) if !n.is_finite() => bad(
+                    "load_factor",
+                    n,
+                    "is not finite; a turn needs a finite load factor of at least 1",
+                ),
+                TurnSpec::LoadFactor(n) if n < 1.0 => bad(
+                    "load_factor",
+                    n,
+                    "must be at least 1: a level turn's load factor is 1/cos(bank) >= 1",
+                ),
                 _ => Ok(()),
             },
-            Maneuver::PullUp { load_factor } if !load_factor.is_finite() => {
-                bad("load_factor", load_factor, "must be finite")
-            }
-            Maneuver::Sideslip { beta } if !below(beta.abs(), half_pi) => {
-                bad("beta", beta, "must be within (-pi/2, pi/2) rad")
-            }
+            Maneuver::PullUp { load_factor } if !load_factor.is_finite() => bad(
+                "load_factor",
+                load_factor,
+                "is not finite; must be a finite load factor",
+            ),
+            Maneuver::Sideslip { beta } => angle("beta", beta),
             _ => Ok(()),
         }
     }

@@ -53,7 +53,7 @@ pub(super) struct Solved<const N: usize> {
 /// turn) the turn takes 1.6 us with the jet against 2.7 us with
 /// `DualSVec64<6>` (2.4 us with a `DualSVec64<8>`, 2.1 us with a
 /// `Jet64<8>` and 2.06 us with a `Jet64<7>`, each seeded in its first six
-/// directions; on the AVX2 machine of the seventh session a `Jet64<8>`
+/// directions; on the AMD EPYC (Zen 3, AVX2) a `Jet64<8>`
 /// took W3 from 2.4 to 3.0 us); with 8 (the full turn) the jet is about
 /// 15 % slower. Sizes not measured (general trims of 4, 5 or 7 unknowns)
 /// keep `DualSVec64`.
@@ -64,8 +64,8 @@ const fn uses_jet(n: usize) -> bool {
 /// Whether the jet of 3 unknowns is padded to a `Jet64<4>` (its partials
 /// one 256-bit vector). Without AVX-512VL a 3-lane vector is split into a
 /// 2-lane and a scalar operation, and the padded jet took W2 from 1250 to
-/// 1140 ns (the AMD EPYC, Zen 3, of the seventh session); on the AVX-512
-/// machine of the earlier sessions the unpadded jet was the faster, 727
+/// 1140 ns on the AMD EPYC (Zen 3); on an AVX-512 machine the unpadded
+/// jet was the faster, 727
 /// against 807 ns (presumably because AVX-512VL masks a 3-lane operation
 /// into one). The crate is built for the host CPU (`.cargo/config.toml`),
 /// so the choice follows the machine it runs on.
