@@ -97,14 +97,23 @@ pub mod arg {
 
 /// The table of stability and control derivatives (2.87)-(2.89): entry
 /// `(i, j)` is `dC_i / d arg_j`, nondimensional (per rad for angles and
-/// controls).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct DerivativeTable {
+/// controls). The entries are `f64` by default, or any scalar `P` (symbols
+/// of a trace, [`crate::model::symbolic::Sym`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DerivativeTable<P = f64> {
     /// The derivatives; rows [`COEFFICIENT_NAMES`], columns [`ARGUMENT_NAMES`].
-    pub values: SMatrix<f64, N_COEFFICIENTS, N_ARGUMENTS>,
+    pub values: SMatrix<P, N_COEFFICIENTS, N_ARGUMENTS>,
 }
 
-impl DerivativeTable {
+impl Default for DerivativeTable<f64> {
+    fn default() -> Self {
+        Self {
+            values: SMatrix::zeros(),
+        }
+    }
+}
+
+impl DerivativeTable<f64> {
     /// Parse a derivative name such as `CZ_alphadot` into its (row, column).
     pub fn index_of(name: &str) -> Option<(usize, usize)> {
         let (c, a) = name.split_once('_')?;
@@ -172,18 +181,18 @@ impl DerivativeTable {
 }
 
 /// Reference geometry: wing area `S` (m^2), span `b` (m), mean aerodynamic
-/// chord `c` (m).
+/// chord `c` (m); `f64` by default, or any scalar `P` (symbols of a trace).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Geometry {
+pub struct Geometry<P = f64> {
     /// Wing area `S` (m^2).
-    pub s: f64,
+    pub s: P,
     /// Wing span `b` (m).
-    pub b: f64,
+    pub b: P,
     /// Mean aerodynamic chord `c` (m).
-    pub c: f64,
+    pub c: P,
 }
 
-impl Geometry {
+impl Geometry<f64> {
     /// Validate: all finite and positive; the error names the field.
     pub fn validate(&self) -> Result<()> {
         for (n, v) in [("S", self.s), ("b", self.b), ("c", self.c)] {
@@ -199,14 +208,16 @@ impl Geometry {
         }
         Ok(())
     }
+}
 
-    /// `D = diag(b, c, b)` (2.69).
-    pub fn d(&self) -> Vector3<f64> {
+impl<P: nalgebra::Scalar + Copy> Geometry<P> {
+    /// `D = diag(b, c, b)` (2.69) (m).
+    pub fn d(&self) -> Vector3<P> {
         Vector3::new(self.b, self.c, self.b)
     }
 
-    /// `E = diag(c, b, c)` (2.85).
-    pub fn e(&self) -> Vector3<f64> {
+    /// `E = diag(c, b, c)` (2.85) (m).
+    pub fn e(&self) -> Vector3<P> {
         Vector3::new(self.c, self.b, self.c)
     }
 }
@@ -347,50 +358,58 @@ impl Reference {
 }
 
 /// The chapter's linear aerodynamic model about a reference, (2.87), with the
-/// dynamic pressure frozen at the reference.
+/// dynamic pressure frozen at the reference. Its parameters are `f64` by
+/// default, or any scalar `P`: with the symbols of a trace
+/// ([`crate::model::symbolic::Sym`]) the same code ([`LinearAero::arguments`],
+/// [`LinearAero::actions_of`]) gives the model's formulas.
 #[derive(Debug, Clone, PartialEq)]
-pub struct LinearAero {
+pub struct LinearAero<P = f64> {
     /// Reference geometry.
-    pub geometry: Geometry,
+    pub geometry: Geometry<P>,
     /// The derivatives.
-    pub table: DerivativeTable,
+    pub table: DerivativeTable<P>,
     /// Reference velocity `v0` (m/s).
-    pub v0: Vector3<f64>,
+    pub v0: Vector3<P>,
     /// Reference angular velocity `omega0` (rad/s).
-    pub omega0: Vector3<f64>,
+    pub omega0: Vector3<P>,
     /// Reference speed `Vref` (m/s).
-    pub vref: f64,
+    pub vref: P,
     /// Frozen dynamic pressure times area, `1/2 rho Vref^2 S` (N).
-    pub qbar_s: f64,
+    pub qbar_s: P,
     /// Reference force coefficients `Cf0` that make the reference an
     /// equilibrium.
-    pub cf0: Vector3<f64>,
+    pub cf0: Vector3<P>,
     /// Reference moment coefficients `Cm0`.
-    pub cm0: Vector3<f64>,
+    pub cm0: Vector3<P>,
 }
 
-impl LinearAero {
-    /// The nondimensional arguments of (2.87) at the given air data.
-    pub fn arguments<D: Scalar>(&self, air: &AirData<D>) -> SVector<D, N_ARGUMENTS> {
-        let inv_v = lift::<D>(1.0 / self.vref);
+impl<P: Scalar> LinearAero<P> {
+    /// The nondimensional arguments of (2.87) at the given air data
+    /// (2.80), (2.82), (2.85): `(v - v0) / Vref`, `(omega - omega0) D / (2
+    /// Vref)`, `v' E / (2 Vref^2)`, the controls.
+    pub fn arguments<D: Scalar + From<P>>(&self, air: &AirData<D>) -> SVector<D, N_ARGUMENTS> {
+        let inv_v = D::from(P::one() / self.vref);
         let d = self.geometry.d();
         let e = self.geometry.e();
         let mut a = SVector::<D, N_ARGUMENTS>::zeros();
         for k in 0..3 {
-            a[arg::U + k] = (air.v[k] - lift::<D>(self.v0[k])) * inv_v;
+            a[arg::U + k] = (air.v[k] - D::from(self.v0[k])) * inv_v;
             a[arg::P + k] =
-                (air.omega[k] - lift::<D>(self.omega0[k])) * lift::<D>(d[k] / (2.0 * self.vref));
-            a[arg::UDOT + k] = air.v_dot[k] * lift::<D>(e[k] / (2.0 * self.vref * self.vref));
+                (air.omega[k] - D::from(self.omega0[k])) * D::from(d[k] / (self.vref * 2.0));
+            a[arg::UDOT + k] = air.v_dot[k] * D::from(e[k] / (self.vref * 2.0 * self.vref));
         }
         for k in 0..4 {
             a[arg::DT + k] = air.controls[k];
         }
         a
     }
-}
 
-impl AeroModel for LinearAero {
-    fn actions<D: Scalar>(&self, air: &AirData<D>) -> Actions<D> {
+    /// The actions (2.67), (2.70) of the model at the given air data: body
+    /// axes at G, N and N m.
+    pub fn actions_of<D>(&self, air: &AirData<D>) -> Actions<D>
+    where
+        D: Scalar + From<P> + std::ops::Mul<P, Output = D>,
+    {
         let args = self.arguments(air);
         linear_actions(
             &args,
@@ -403,21 +422,29 @@ impl AeroModel for LinearAero {
     }
 }
 
+impl AeroModel for LinearAero {
+    fn actions<D: Scalar>(&self, air: &AirData<D>) -> Actions<D> {
+        self.actions_of(air)
+    }
+}
+
 /// The affine coefficient model (2.87) and the actions (2.67), (2.70): `Cf =
 /// Cf0 + T_f args`, `Cm = Cm0 + T_m args`, `f_a = qbar S Cf`, `m_a = qbar S D
 /// Cm`. The table and reference coefficients may be `f64` or the scalar `D`
-/// itself (for derivatives with respect to them).
-pub fn linear_actions<D, T>(
+/// itself (for derivatives with respect to them); `qbar S` (N) and `D` (m)
+/// `f64` or any scalar `Q` (symbols of a trace).
+pub fn linear_actions<D, T, Q>(
     args: &SVector<D, N_ARGUMENTS>,
     table: &SMatrix<T, N_COEFFICIENTS, N_ARGUMENTS>,
     cf0: &Vector3<T>,
     cm0: &Vector3<T>,
-    qbar_s: f64,
-    d: &Vector3<f64>,
+    qbar_s: Q,
+    d: &Vector3<Q>,
 ) -> Actions<D>
 where
-    D: Scalar + From<T> + std::ops::Mul<T, Output = D>,
+    D: Scalar + From<T> + std::ops::Mul<T, Output = D> + std::ops::Mul<Q, Output = D>,
     T: nalgebra::Scalar + Copy,
+    Q: nalgebra::Scalar + Copy + std::ops::Mul<Output = Q>,
 {
     let mut act = Actions::zero();
     for i in 0..3 {
@@ -431,6 +458,36 @@ where
         act.moment[i] = cm * (qbar_s * d[i]);
     }
     act
+}
+
+/// The reference coefficients that make a reference an equilibrium
+/// (2.37), with every quantity a scalar: `Cf0 = (m omega0 x v0 - f_g(e0))
+/// / (qbar S)` and `Cm0 = D^-1 (omega0 x J omega0) / (qbar S)`, from the
+/// mass `m` (kg), inertia tensor `j` (kg m^2), weight `m g` (N), the
+/// reference velocity `v0` (m/s), angular velocity `omega0` (rad/s) and
+/// Euler angles `e0` (rad), `inv_qs = 1 / (qbar S)` (1/N) and `inv_dqs[k] =
+/// 1 / (D_k qbar S)` (1/(N m)). The factors may be `f64` or the scalar
+/// itself (symbols of a trace).
+#[allow(clippy::too_many_arguments)]
+pub fn reference_coefficients_of<D, P>(
+    m: D,
+    j: &Matrix3<D>,
+    weight: D,
+    v0: &Vector3<D>,
+    omega0: &Vector3<D>,
+    e0: &Vector3<D>,
+    inv_qs: P,
+    inv_dqs: &Vector3<P>,
+) -> (Vector3<D>, Vector3<D>)
+where
+    D: Scalar + From<P> + std::ops::Mul<P, Output = D>,
+    P: nalgebra::Scalar + Copy,
+{
+    let fg = gravity_body_p(weight, e0);
+    let cf0 = (cross(omega0, v0) * m - fg) * D::from(inv_qs);
+    let gm = cross(omega0, &(j * omega0));
+    let cm0 = Vector3::new(gm[0] * inv_dqs[0], gm[1] * inv_dqs[1], gm[2] * inv_dqs[2]);
+    (cf0, cm0)
 }
 
 /// An aircraft described, as in the chapter, by its mass, geometry, a
@@ -486,18 +543,17 @@ impl DerivativeAircraft {
     ) -> (Vector3<D>, Vector3<D>) {
         let r = &self.reference;
         let qs = r.qbar() * self.geometry.s;
-        let v0 = r.v0().map(lift::<D>);
-        let w0 = r.omega0().map(lift::<D>);
-        let fg = gravity_body_p(m * r.g, &r.euler0().map(lift::<D>));
-        let cf0 = (cross(&w0, &v0) * m - fg) * lift::<D>(1.0 / qs);
-        let gm = cross(&w0, &(j * w0));
         let d = self.geometry.d();
-        let cm0 = Vector3::new(
-            gm[0] * (1.0 / (d[0] * qs)),
-            gm[1] * (1.0 / (d[1] * qs)),
-            gm[2] * (1.0 / (d[2] * qs)),
-        );
-        (cf0, cm0)
+        reference_coefficients_of(
+            m,
+            j,
+            m * r.g,
+            &r.v0().map(lift::<D>),
+            &r.omega0().map(lift::<D>),
+            &r.euler0().map(lift::<D>),
+            1.0 / qs,
+            &Vector3::new(1.0 / (d[0] * qs), 1.0 / (d[1] * qs), 1.0 / (d[2] * qs)),
+        )
     }
 
     /// The chapter's aerodynamic model about the reference.

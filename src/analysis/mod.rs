@@ -26,5 +26,6 @@ pub mod response;
 pub mod sensitivity;
 pub mod state_forms;
 pub mod sweep;
+pub mod symbolic;
 pub mod transfer;
 pub mod trim;

@@ -306,7 +306,7 @@ pub fn residual_with_parameters<D: Scalar>(
                 for k in 0..3 {
                     args[arg::U + k] += w0d[k] * inv_v;
                 }
-                linear_actions::<D, D>(&args, &p.table, &cf0, &cm0, aero.qbar_s, &d)
+                linear_actions::<D, D, f64>(&args, &p.table, &cf0, &cm0, aero.qbar_s, &d)
             })
         },
         xdot,

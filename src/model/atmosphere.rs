@@ -41,6 +41,7 @@
 use crate::error::{Error, Result};
 use crate::model::aerodynamics::Ambient;
 use crate::model::scalar::{lift, Scalar};
+use crate::model::symbolic::Cmp;
 
 /// Sea-level density `rho0` (kg/m^3); also the reference of the thrust
 /// density ratio `rho / 1.225`.
@@ -102,11 +103,23 @@ fn troposphere_density<D: Scalar>(h: D) -> D {
     ((lift::<D>(T0) - h * LAPSE_RATE) * (1.0 / T0)).powf(DENSITY_EXPONENT) * RHO0
 }
 
+/// Whether `h` (m) is at or below the tropopause: the branch of the two
+/// layers, noted on the scalar ([`Scalar::assume`]) so that a trace records
+/// which layer its formulas hold in.
+#[inline(always)]
+fn below_tropopause<D: Scalar>(h: D) -> bool {
+    let below = h.re() <= TROPOPAUSE;
+    if D::TRACED {
+        h.assume(if below { Cmp::Le } else { Cmp::Gt }, TROPOPAUSE);
+    }
+    below
+}
+
 /// Temperature `T(h)` (K) at geopotential altitude `h` (m): `288.15 -
 /// 0.0065 h` up to 11000 m, `216.65` above. Derivative one-sided at 11000 m
 /// (from below). Range not checked: see [`check_altitude`].
 pub fn temperature<D: Scalar>(h: D) -> D {
-    if h.re() <= TROPOPAUSE {
+    if below_tropopause(h) {
         lift::<D>(T0) - h * LAPSE_RATE
     } else {
         lift::<D>(T11)
@@ -118,7 +131,7 @@ pub fn temperature<D: Scalar>(h: D) -> D {
 /// T11))` above. Continuous at 11000 m, derivative one-sided there (from
 /// below). Range not checked: see [`check_altitude`].
 pub fn density<D: Scalar>(h: D) -> D {
-    if h.re() <= TROPOPAUSE {
+    if below_tropopause(h) {
         troposphere_density(h)
     } else {
         ((h - TROPOPAUSE) * (-G0 / (R_AIR * T11))).exp() * rho11()

@@ -11,6 +11,7 @@
 
 use crate::error::{Error, Result};
 use crate::model::scalar::{sin_cos, Scalar};
+use crate::model::symbolic::Cmp;
 use nalgebra::{Matrix3, Vector3};
 
 /// Index of the bank angle `phi` in an Euler-angle vector.
@@ -130,6 +131,9 @@ pub fn s321_inv<D: Scalar>(e: &Vector3<D>) -> Result<Matrix3<D>> {
 /// test uses their `cos(theta)`.
 pub fn s321_inv_of<D: Scalar>(theta: D, t: &EulerTrig<D>) -> Result<Matrix3<D>> {
     check_theta_cos(theta.re(), t.ct.re())?;
+    if D::TRACED {
+        t.ct.assume(Cmp::Ne, 0.0);
+    }
     let EulerTrig { sf, cf, st, ct } = *t;
     let tt = st / ct;
     let z = D::zero();

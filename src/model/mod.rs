@@ -20,3 +20,4 @@ pub mod jet;
 pub mod kinematics;
 pub mod rigid_body;
 pub mod scalar;
+pub mod symbolic;

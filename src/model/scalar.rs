@@ -13,14 +13,53 @@
 //! Comparisons between dual numbers look only at the real part, so a branch
 //! (a table segment, a `max`, an `abs` at zero) yields a one-sided derivative.
 
-use nalgebra::{SMatrix, SVector};
+use crate::model::symbolic::{Cmp, Sym};
+use nalgebra::{Const, SMatrix, SVector};
 use num_dual::{Derivative, DualNum, DualSVec64};
 
-/// A real number or a dual number over `f64`: the scalar of every model
-/// function. Blanket-implemented; nothing to implement by hand.
-pub trait Scalar: DualNum<Primitive = f64> + Copy + nalgebra::Scalar {}
+/// A real number, a dual number over `f64`, or the tracing scalar
+/// [`crate::model::symbolic::Sym`]: the scalar of every model function.
+///
+/// Implemented once per scalar type (`f64`, `num-dual`'s `Dual`,
+/// `DualVec`, `Dual2`, `Dual2Vec`, `Dual3`, `HyperDual`, `HyperDualVec`,
+/// `HyperHyperDual`, the crate's [`crate::model::jet::Jet`], and `Sym`); a
+/// new scalar type adds its own `impl Scalar for T {}` (the defaults are
+/// those of a number).
+pub trait Scalar: DualNum<Primitive = f64> + Copy + nalgebra::Scalar {
+    /// True for a tracing scalar: the functions of this module ([`sin_cos`],
+    /// [`atan2`], [`asin`]) then call the scalar's own function, so that
+    /// the function is recorded, instead of taking the value from `libm`
+    /// or a shortcut at zero. A constant: the numeric paths compile as if
+    /// the check were not there.
+    const TRACED: bool = false;
 
-impl<T> Scalar for T where T: DualNum<Primitive = f64> + Copy + nalgebra::Scalar {}
+    /// Note that the generic code relied on `self op rhs` for the value at
+    /// hand (a branch on `.re()`): nothing for a number; a tracing scalar
+    /// records it as a condition of its formulas (e.g. `cos(theta0) != 0`).
+    #[inline(always)]
+    fn assume(&self, op: Cmp, rhs: f64) {
+        let _ = (op, rhs);
+    }
+}
+
+impl Scalar for f64 {}
+impl Scalar for num_dual::Dual<f64> {}
+impl Scalar for num_dual::Dual2<f64> {}
+impl Scalar for num_dual::Dual3<f64> {}
+impl Scalar for num_dual::HyperDual<f64> {}
+impl Scalar for num_dual::HyperHyperDual<f64> {}
+impl<const N: usize> Scalar for num_dual::DualVec<f64, Const<N>> {}
+impl<const N: usize> Scalar for num_dual::Dual2Vec<f64, Const<N>> {}
+impl<const M: usize, const N: usize> Scalar for num_dual::HyperDualVec<f64, Const<M>, Const<N>> {}
+impl<const N: usize> Scalar for crate::model::jet::Jet<f64, Const<N>> {}
+
+impl Scalar for Sym {
+    const TRACED: bool = true;
+
+    fn assume(&self, op: Cmp, rhs: f64) {
+        self.record(op, rhs);
+    }
+}
 
 /// Lift an `f64` constant into the scalar `D` (derivative part zero).
 #[inline(always)]
@@ -50,7 +89,7 @@ pub fn re<D: Scalar>(x: D) -> f64 {
 /// of the zeros match too).
 #[inline(always)]
 pub fn sin_cos<D: Scalar>(x: D) -> (D, D) {
-    if D::NDERIV <= 1 {
+    if D::NDERIV <= 1 && !D::TRACED {
         let r = x.re();
         if r == 0.0 {
             return (x, x * (-r) + 1.0);
@@ -71,7 +110,7 @@ pub fn sin_cos<D: Scalar>(x: D) -> (D, D) {
 /// is `y.atan2(x)` itself (`num-dual`'s, whose value stays finite there).
 #[inline(always)]
 pub fn atan2<D: Scalar>(y: D, x: D) -> D {
-    if D::NDERIV <= 1 {
+    if D::NDERIV <= 1 && !D::TRACED {
         let (yr, xr) = (y.re(), x.re());
         if D::NDERIV == 0 {
             return D::from(libm::atan2(yr, xr));
@@ -96,7 +135,7 @@ pub fn atan2<D: Scalar>(y: D, x: D) -> D {
 /// scalars with second derivatives, it is `x.asin()` itself.
 #[inline(always)]
 pub fn asin<D: Scalar>(x: D) -> D {
-    if D::NDERIV <= 1 {
+    if D::NDERIV <= 1 && !D::TRACED {
         let r = x.re();
         if D::NDERIV == 0 {
             return D::from(libm::asin(r));

@@ -1,0 +1,551 @@
+//! The formulas of a [`super::Derivation`] for people: in the normal form
+//! ([`super::normal`]), rewritten into the chapter's groups (for the
+//! decoupled forms), and printed as plain infix text or LaTeX.
+//!
+//! **The groups.** (2.105), (2.112) with `Vref`: `m1 = m / (1/2 rho Vref
+//! S)`, `c1 = c / (2 Vref)`, `b1 = b / (2 Vref)`, `Jx1 = Jx / (1/2 rho Vref^2
+//! S b)`, `Jy1 = Jy / (1/2 rho Vref^2 S c)`, `Jz1`, `Jxz1` as `Jx1`. The
+//! rewriting substitutes `m = m1 rho Vref S / 2`, `c = 2 Vref c1`, `b = 2
+//! Vref b1`, `Jx = Jx1 rho Vref^3 S b1`, `Jy = Jy1 rho Vref^3 S c1`, ... and
+//! simplifies: the chapter's entries lose `rho` and `S`, and a `Jy` in a
+//! lateral row, divided by `1/2 rho Vref^2 S b`, comes out as
+//! `Jy1*c1/b1`, never as a wrong group.
+
+use super::normal::{int, Atom, AtomKind, Atoms, Monomial, Poly, RatFn, Relations};
+use super::{Derivation, Form};
+use crate::model::symbolic::{Graph, Node, NodeId};
+use num_rational::BigRational;
+use num_traits::{One, Signed, Zero};
+use std::collections::BTreeMap;
+
+/// The names of the chapter's groups (2.105), (2.112).
+pub const GROUP_NAMES: [&str; 7] = ["m1", "c1", "b1", "Jx1", "Jy1", "Jz1", "Jxz1"];
+
+/// Output syntax.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Style {
+    /// Plain infix: numbers, names, `+ - * / ^`, parentheses, `sin cos tan
+    /// sqrt`.
+    Plain,
+    /// LaTeX with the chapter's symbols (`C_{Z_q}`, `\dot\alpha`, `m_1`).
+    Latex,
+}
+
+/// The entries of a derivation in the normal form (groups substituted for
+/// the decoupled forms), with the atoms they are written in.
+#[derive(Debug, Clone)]
+pub struct Formulas {
+    /// The form.
+    pub form: Form,
+    /// The graph of the derivation (for the function atoms).
+    pub graph: Graph,
+    /// The atoms of the formulas.
+    pub atoms: Atoms,
+    /// Row names.
+    pub rows: Vec<&'static str>,
+    /// State names.
+    pub states: Vec<&'static str>,
+    /// Input names.
+    pub inputs: Vec<&'static str>,
+    /// `M`, `K`, `U` in the normal form.
+    pub mats: [Vec<Vec<RatFn>>; 3],
+}
+
+/// The substitutions of the groups: `(base, [(factor, power)], rational
+/// coefficient)`.
+fn group_rules() -> Vec<(&'static str, Vec<(&'static str, u32)>, BigRational)> {
+    let half = BigRational::new(1.into(), 2.into());
+    let one = BigRational::one();
+    vec![
+        (
+            "m",
+            vec![("m1", 1), ("rho", 1), ("Vref", 1), ("S", 1)],
+            half,
+        ),
+        ("c", vec![("Vref", 1), ("c1", 1)], int(2)),
+        ("b", vec![("Vref", 1), ("b1", 1)], int(2)),
+        (
+            "Jx",
+            vec![("Jx1", 1), ("rho", 1), ("Vref", 3), ("S", 1), ("b1", 1)],
+            one.clone(),
+        ),
+        (
+            "Jy",
+            vec![("Jy1", 1), ("rho", 1), ("Vref", 3), ("S", 1), ("c1", 1)],
+            one.clone(),
+        ),
+        (
+            "Jz",
+            vec![("Jz1", 1), ("rho", 1), ("Vref", 3), ("S", 1), ("b1", 1)],
+            one.clone(),
+        ),
+        (
+            "Jxz",
+            vec![("Jxz1", 1), ("rho", 1), ("Vref", 3), ("S", 1), ("b1", 1)],
+            one,
+        ),
+    ]
+}
+
+impl Formulas {
+    /// The formulas of `d`: every entry in the normal form; for the
+    /// decoupled forms rewritten into the groups.
+    pub fn of(d: &Derivation) -> Formulas {
+        let mut atoms = Atoms::new();
+        let g = &d.graph;
+        let conv = |atoms: &mut Atoms, m: &Vec<Vec<NodeId>>| -> Vec<Vec<RatFn>> {
+            m.iter()
+                .map(|r| {
+                    r.iter()
+                        .map(|e| atoms.of(g, *e).unwrap_or_else(RatFn::zero))
+                        .collect()
+                })
+                .collect()
+        };
+        let mut mats = [
+            conv(&mut atoms, &d.m),
+            conv(&mut atoms, &d.k),
+            conv(&mut atoms, &d.u),
+        ];
+        if d.form != Form::Full {
+            for (base, factors, coef) in group_rules() {
+                let Some(a) = atoms.find(base) else { continue };
+                let mut mono: Monomial =
+                    factors.iter().map(|(n, e)| (atoms.symbol(n), *e)).collect();
+                mono.sort_unstable();
+                let r = RatFn::poly(Poly::term(mono, coef));
+                for mat in mats.iter_mut() {
+                    for row in mat.iter_mut() {
+                        for e in row.iter_mut() {
+                            if let Some(s) = e.substitute(a, &r) {
+                                *e = s;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        Formulas {
+            form: d.form,
+            graph: d.graph.clone(),
+            atoms,
+            rows: d.rows.clone(),
+            states: d.states.clone(),
+            inputs: d.inputs.clone(),
+            mats,
+        }
+    }
+
+    /// The side relations of these formulas' atoms (`sin^2 + cos^2 = 1`,
+    /// `Vref^2 = U0^2 + V0^2 + W0^2`, with `V0 = 0` in the decoupled
+    /// forms).
+    pub fn relations(&mut self) -> Relations {
+        let mut vsq = Poly::zero();
+        for n in ["U0", "V0", "W0"] {
+            if self.form != Form::Full && n == "V0" {
+                continue;
+            }
+            let a = self.atoms.symbol(n);
+            vsq = vsq.add(&Poly::atom(a).pow(2));
+        }
+        self.atoms.symbol("Vref");
+        Relations::of(&self.graph, &mut self.atoms, &[("Vref".to_string(), vsq)])
+    }
+
+    /// The value of an atom with the symbols' values from `value`
+    /// (groups computed from the base symbols).
+    pub fn atom_value(&self, a: Atom, value: &dyn Fn(&str) -> Option<f64>) -> f64 {
+        match &self.atoms.list[a as usize] {
+            AtomKind::Symbol(n) => match value(n) {
+                Some(v) => v,
+                None => group_value(n, value).unwrap_or(f64::NAN),
+            },
+            AtomKind::Node(id) => {
+                let names = self.graph.names();
+                self.graph
+                    .eval(*id, &|k| value(&names[k as usize]).unwrap_or(f64::NAN))
+            }
+        }
+    }
+
+    /// The value of a formula ([`Formulas::atom_value`] for its atoms).
+    pub fn eval(&self, r: &RatFn, value: &dyn Fn(&str) -> Option<f64>) -> f64 {
+        let vals: Vec<f64> = (0..self.atoms.list.len() as Atom)
+            .map(|a| self.atom_value(a, value))
+            .collect();
+        poly_value(&r.num, &vals) / poly_value(&r.den, &vals)
+    }
+
+    /// Entry `(i, j)` of matrix `which` (0 `M`, 1 `K`, 2 `U`) printed.
+    pub fn text(&self, r: &RatFn, style: Style) -> String {
+        write_ratfn(self, r, style)
+    }
+
+    /// The symbol names the formulas use, in the order of [`meaning`].
+    pub fn names_used(&self) -> Vec<String> {
+        let mut used = std::collections::BTreeSet::new();
+        for mat in &self.mats {
+            for row in mat {
+                for e in row {
+                    for a in e.num.atoms().into_iter().chain(e.den.atoms()) {
+                        self.collect_names(a, &mut used);
+                    }
+                }
+            }
+        }
+        let mut out: Vec<String> = used.into_iter().collect();
+        out.sort_by_key(|n| (rank(n), n.clone()));
+        out
+    }
+
+    fn collect_names(&self, a: Atom, used: &mut std::collections::BTreeSet<String>) {
+        match &self.atoms.list[a as usize] {
+            AtomKind::Symbol(n) => {
+                used.insert(n.clone());
+            }
+            AtomKind::Node(id) => {
+                let mut stack = vec![*id];
+                while let Some(n) = stack.pop() {
+                    if let Some(s) = self.graph.symbol_name(n) {
+                        used.insert(s.to_string());
+                    }
+                    stack.extend(self.graph.children(n).iter().flatten());
+                }
+            }
+        }
+    }
+
+    /// The atoms that divide in some entry (the formulas hold where they
+    /// are not zero), and the non-monomial denominators, printed.
+    pub fn nonzero_conditions(&self, style: Style) -> Vec<String> {
+        let mut out = Vec::new();
+        for mat in &self.mats {
+            for row in mat {
+                for e in row {
+                    if let Some((m, _)) = e.den.as_term() {
+                        for (a, _) in m {
+                            let s = format!("{} != 0", self.atom_text(*a, style));
+                            if !out.contains(&s) {
+                                out.push(s);
+                            }
+                        }
+                    } else {
+                        let s = format!("{} != 0", write_poly(self, &e.den, style));
+                        if !out.contains(&s) {
+                            out.push(s);
+                        }
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    fn atom_text(&self, a: Atom, style: Style) -> String {
+        match &self.atoms.list[a as usize] {
+            AtomKind::Symbol(n) => name_text(n, style),
+            AtomKind::Node(id) => node_text(&self.graph, *id, style),
+        }
+    }
+}
+
+fn poly_value(p: &Poly, vals: &[f64]) -> f64 {
+    p.terms
+        .iter()
+        .map(|(m, c)| {
+            m.iter().fold(
+                num_traits::ToPrimitive::to_f64(c).unwrap_or(f64::NAN),
+                |acc, (a, e)| acc * vals[*a as usize].powi(*e as i32),
+            )
+        })
+        .sum()
+}
+
+/// A group's value from the base symbols' values (`None` when not a
+/// group, or a base symbol is missing).
+pub fn group_value(name: &str, value: &dyn Fn(&str) -> Option<f64>) -> Option<f64> {
+    let v = |n: &str| value(n);
+    let (rho, vref, s) = (v("rho")?, v("Vref")?, v("S")?);
+    let qs = 0.5 * rho * vref * vref * s;
+    Some(match name {
+        "m1" => v("m")? / (0.5 * rho * vref * s),
+        "c1" => v("c")? / (2.0 * vref),
+        "b1" => v("b")? / (2.0 * vref),
+        "Jx1" => v("Jx")? / (qs * v("b")?),
+        "Jy1" => v("Jy")? / (qs * v("c")?),
+        "Jz1" => v("Jz")? / (qs * v("b")?),
+        "Jxz1" => v("Jxz")? / (qs * v("b")?),
+        _ => return None,
+    })
+}
+
+/// The printing order of names: groups, gravity, the reference, the
+/// derivatives, the other parameters.
+fn rank(name: &str) -> u8 {
+    if GROUP_NAMES.contains(&name) {
+        0
+    } else if name == "g" {
+        1
+    } else if name == "Vref" || super::REFERENCE_NAMES.contains(&name) {
+        2
+    } else if name.starts_with('C') && name.contains('_') {
+        4
+    } else {
+        5
+    }
+}
+
+/// What each name means, for the JSON `symbols` and the text legend.
+pub fn meaning(name: &str) -> String {
+    let fixed = match name {
+        "m" => "mass (kg)",
+        "S" => "wing area (m^2)",
+        "b" => "wing span (m)",
+        "c" => "mean aerodynamic chord (m)",
+        "rho" => "air density (kg/m^3)",
+        "g" => "gravitational acceleration (m/s^2)",
+        "Jx" => "moment of inertia about body x (kg m^2)",
+        "Jy" => "moment of inertia about body y (kg m^2)",
+        "Jz" => "moment of inertia about body z (kg m^2)",
+        "Jxz" => "product of inertia (kg m^2), (2.24)",
+        "Vref" => "reference speed |v0| (m/s)",
+        "U0" => "reference body x velocity (m/s)",
+        "V0" => "reference body y velocity (m/s)",
+        "W0" => "reference body z velocity (m/s)",
+        "p0" => "reference roll rate (rad/s)",
+        "q0" => "reference pitch rate (rad/s)",
+        "r0" => "reference yaw rate (rad/s)",
+        "phi0" => "reference bank angle (rad)",
+        "theta0" => "reference pitch angle (rad)",
+        "psi0" => "reference heading (rad)",
+        "m1" => "m / (1/2 rho Vref S) (s), (2.105)",
+        "c1" => "c / (2 Vref) (s), (2.105)",
+        "b1" => "b / (2 Vref) (s), (2.112)",
+        "Jx1" => "Jx / (1/2 rho Vref^2 S b) (s^2), (2.112)",
+        "Jy1" => "Jy / (1/2 rho Vref^2 S c) (s^2), (2.105)",
+        "Jz1" => "Jz / (1/2 rho Vref^2 S b) (s^2), (2.112)",
+        "Jxz1" => "Jxz / (1/2 rho Vref^2 S b) (s^2), (2.112)",
+        _ => "",
+    };
+    if !fixed.is_empty() {
+        return fixed.to_string();
+    }
+    match name.split_once('_') {
+        Some((c, a)) => format!("stability/control derivative dC{} / d{a} (2.87)", &c[1..]),
+        None => String::new(),
+    }
+}
+
+/// A name in the output syntax.
+pub fn name_text(n: &str, style: Style) -> String {
+    if style == Style::Plain {
+        return n.to_string();
+    }
+    let greek = |s: &str| -> String {
+        match s {
+            "alpha" | "beta" | "phi" | "theta" | "psi" | "rho" => format!("\\{s}"),
+            "alphadot" => "\\dot\\alpha".into(),
+            "betadot" => "\\dot\\beta".into(),
+            "udot" => "\\dot u".into(),
+            "dT" => "\\delta_T".into(),
+            "de" => "\\delta_e".into(),
+            "da" => "\\delta_a".into(),
+            "dr" => "\\delta_r".into(),
+            other => other.to_string(),
+        }
+    };
+    if let Some((c, a)) = n.split_once('_') {
+        return format!("C_{{{}_{{{}}}}}", &c[1..], greek(a));
+    }
+    match n {
+        "Vref" => "V_{\\mathrm{ref}}".into(),
+        "m1" | "c1" | "b1" => format!("{}_1", &n[..1]),
+        "Jx1" | "Jy1" | "Jz1" | "Jxz1" => format!("J_{{{}_1}}", &n[1..n.len() - 1]),
+        "Jx" | "Jy" | "Jz" | "Jxz" => format!("J_{{{}}}", &n[1..]),
+        _ => {
+            if let Some(base) = n.strip_suffix('0') {
+                format!("{}_0", greek(base))
+            } else {
+                greek(n)
+            }
+        }
+    }
+}
+
+fn node_text(g: &Graph, id: NodeId, style: Style) -> String {
+    let arg = |a: NodeId| -> String {
+        match g.symbol_name(a) {
+            Some(s) => name_text(s, style),
+            None => g.infix(a),
+        }
+    };
+    let f = |name: &str, a: NodeId| match style {
+        Style::Plain => format!("{name}({})", arg(a)),
+        Style::Latex => format!("\\{name}{{{}}}", arg(a)),
+    };
+    match g.node(id) {
+        Node::Sin(a) => f("sin", *a),
+        Node::Cos(a) => f("cos", *a),
+        Node::Sqrt(a) => match style {
+            Style::Plain => format!("sqrt({})", arg(*a)),
+            Style::Latex => format!("\\sqrt{{{}}}", arg(*a)),
+        },
+        _ => g.infix(id),
+    }
+}
+
+fn coef_text(c: &BigRational) -> (String, String) {
+    let a = c.abs();
+    (a.numer().to_string(), a.denom().to_string())
+}
+
+/// One term `c * m` (with `m` possibly over `den`) as factors above and
+/// below the fraction line.
+fn write_term(f: &Formulas, c: &BigRational, up: &[(Atom, i64)], style: Style) -> String {
+    let (cn, cd) = coef_text(c);
+    let mut num: Vec<String> = Vec::new();
+    let mut den: Vec<String> = Vec::new();
+    if cn != "1" {
+        num.push(cn);
+    }
+    if cd != "1" {
+        den.push(cd);
+    }
+    let mut factors: Vec<(Atom, i64)> = up.to_vec();
+    factors.sort_by_key(|(a, _)| (f.atom_rank(*a), f.atom_text(*a, Style::Plain)));
+    for (a, e) in factors {
+        let t = f.atom_text(a, style);
+        let p = e.unsigned_abs();
+        let s = if p == 1 {
+            t
+        } else {
+            match style {
+                Style::Plain => format!("{t}^{p}"),
+                Style::Latex => format!("{{{t}}}^{{{p}}}"),
+            }
+        };
+        if e > 0 {
+            num.push(s);
+        } else {
+            den.push(s);
+        }
+    }
+    let sep = match style {
+        Style::Plain => "*",
+        Style::Latex => " ",
+    };
+    let n = if num.is_empty() {
+        "1".to_string()
+    } else {
+        num.join(sep)
+    };
+    if den.is_empty() {
+        return n;
+    }
+    match style {
+        Style::Plain => {
+            let d = den.join("*");
+            if den.len() > 1 {
+                format!("{n}/({d})")
+            } else {
+                format!("{n}/{d}")
+            }
+        }
+        Style::Latex => format!("\\frac{{{n}}}{{{}}}", den.join(" ")),
+    }
+}
+
+impl Formulas {
+    fn atom_rank(&self, a: Atom) -> u8 {
+        match &self.atoms.list[a as usize] {
+            AtomKind::Symbol(n) => rank(n),
+            AtomKind::Node(_) => 3,
+        }
+    }
+}
+
+/// The terms of `num / den` with `den` one term: `(coefficient, net
+/// exponents)`, ordered for reading (terms with a derivative first).
+fn terms_over_monomial(
+    f: &Formulas,
+    num: &Poly,
+    den: (&Monomial, &BigRational),
+) -> Vec<(BigRational, Vec<(Atom, i64)>)> {
+    let mut out = Vec::new();
+    for (m, c) in &num.terms {
+        let mut e: BTreeMap<Atom, i64> = m.iter().map(|(a, k)| (*a, *k as i64)).collect();
+        for (a, k) in den.0 {
+            *e.entry(*a).or_insert(0) -= *k as i64;
+        }
+        let e: Vec<(Atom, i64)> = e.into_iter().filter(|(_, k)| *k != 0).collect();
+        out.push((c / den.1, e));
+    }
+    out.sort_by_key(|(_, e)| {
+        let has_derivative = e.iter().any(|(a, _)| f.atom_rank(*a) == 4);
+        let key: Vec<(u8, String)> = e
+            .iter()
+            .map(|(a, _)| (f.atom_rank(*a), f.atom_text(*a, Style::Plain)))
+            .collect();
+        (!has_derivative, key)
+    });
+    out
+}
+
+fn join_terms(terms: &[(BigRational, String)], style: Style) -> String {
+    let mut s = String::new();
+    for (k, (c, t)) in terms.iter().enumerate() {
+        let neg = c.is_negative();
+        if k == 0 {
+            if neg {
+                s.push('-');
+            }
+        } else {
+            s.push_str(if neg { " - " } else { " + " });
+        }
+        let _ = style;
+        s.push_str(t);
+    }
+    s
+}
+
+fn write_poly(f: &Formulas, p: &Poly, style: Style) -> String {
+    let one = (Vec::new(), BigRational::one());
+    let terms = terms_over_monomial(f, p, (&one.0, &one.1));
+    let parts: Vec<(BigRational, String)> = terms
+        .iter()
+        .map(|(c, e)| (c.clone(), write_term(f, c, e, style)))
+        .collect();
+    if parts.is_empty() {
+        "0".into()
+    } else {
+        join_terms(&parts, style)
+    }
+}
+
+/// A formula printed: `0`, a sum of terms over a monomial (each term's
+/// factors above and below its own fraction line), or `(N)/(D)`.
+fn write_ratfn(f: &Formulas, r: &RatFn, style: Style) -> String {
+    if r.num.is_zero() {
+        return "0".into();
+    }
+    if let Some((m, c)) = r.den.as_term() {
+        let terms = terms_over_monomial(f, &r.num, (m, c));
+        let parts: Vec<(BigRational, String)> = terms
+            .iter()
+            .map(|(c, e)| (c.clone(), write_term(f, c, e, style)))
+            .collect();
+        return join_terms(&parts, style);
+    }
+    let n = write_poly(f, &r.num, style);
+    let d = write_poly(f, &r.den, style);
+    match style {
+        Style::Plain => format!("({n})/({d})"),
+        Style::Latex => format!("\\frac{{{n}}}{{{d}}}"),
+    }
+}
+
+/// True when `r` is the zero formula (in the normal form, before the side
+/// relations).
+pub fn is_zero(r: &RatFn) -> bool {
+    r.num.is_zero() || r.num.terms.values().all(|c| c.is_zero())
+}
