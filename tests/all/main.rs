@@ -39,6 +39,7 @@ mod response;
 mod rigid_body;
 mod sensitivity;
 mod state_forms;
+mod symbolic;
 mod text_views;
 mod transfer;
 mod trim;
