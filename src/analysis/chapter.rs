@@ -30,6 +30,7 @@ use crate::aero::stability_derivatives::{arg, coef, DerivativeAircraft};
 use crate::analysis::linearize::Linearization;
 use crate::error::Result;
 use crate::model::equations::{input, row, state, N_STATES};
+use crate::model::scalar::Scalar;
 use nalgebra::SMatrix;
 
 /// Longitudinal state names `(u, alpha, q, theta)` (2.99a).
@@ -251,41 +252,43 @@ pub fn decouples(lin: &Linearization<N_STATES, 4>, s: &ChapterScaling) -> bool {
 }
 
 /// The chapter's nondimensional groups (2.105), (2.112), with `U0` read as
-/// `Vref`, and the reference quantities that enter (2.104), (2.111).
+/// `Vref`, and the reference quantities that enter (2.104), (2.111);
+/// `f64` by default, or any scalar `P` (the symbols of a trace, for the
+/// printed forms as formulas).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Groups {
+pub struct Groups<P = f64> {
     /// `m1 = m / (1/2 rho Vref S)` (s) (2.105a).
-    pub m1: f64,
+    pub m1: P,
     /// `c1 = c / (2 Vref)` (s) (2.105b).
-    pub c1: f64,
+    pub c1: P,
     /// `b1 = b / (2 Vref)` (s) (2.112a).
-    pub b1: f64,
+    pub b1: P,
     /// `Jx1 = Jx / (1/2 rho Vref^2 S b)` (s^2) (2.112b).
-    pub jx1: f64,
+    pub jx1: P,
     /// `Jy1 = Jy / (1/2 rho Vref^2 S c)` (s^2) (2.105c), the pitch normalization.
-    pub jy1: f64,
+    pub jy1: P,
     /// `Jz1 = Jz / (1/2 rho Vref^2 S b)` (s^2) (2.112c).
-    pub jz1: f64,
+    pub jz1: P,
     /// `Jxz1 = Jxz / (1/2 rho Vref^2 S b)` (s^2) (2.112d).
-    pub jxz1: f64,
+    pub jxz1: P,
     /// `Jy / (1/2 rho Vref^2 S b)` (s^2): `Jy` normalized as the lateral
     /// moment rows are, which the exact (2.111b) needs (see erratum E3).
-    pub jy1_lateral: f64,
+    pub jy1_lateral: P,
     /// Reference speed `Vref` (m/s).
-    pub vref: f64,
+    pub vref: P,
     /// Body-axis reference velocity `U0` (m/s).
-    pub u0: f64,
+    pub u0: P,
     /// Body-axis reference velocity `W0` (m/s).
-    pub w0: f64,
+    pub w0: P,
     /// Reference pitch rate `q0` (rad/s).
-    pub q0: f64,
+    pub q0: P,
     /// Reference pitch angle `theta0` (rad).
-    pub theta0: f64,
+    pub theta0: P,
     /// Gravity `g` (m/s^2).
-    pub g: f64,
+    pub g: P,
 }
 
-impl Groups {
+impl Groups<f64> {
     /// The groups of a derivative aircraft.
     pub fn of(ac: &DerivativeAircraft) -> Self {
         let r = &ac.reference;
@@ -316,71 +319,94 @@ impl Groups {
 pub type Form<const N: usize> = Mku<N>;
 
 fn lon_hand(ac: &DerivativeAircraft, exact: bool) -> Form<4> {
-    let g = Groups::of(ac);
-    let t = &ac.derivatives.values;
+    hand_longitudinal(&Groups::of(ac), &ac.derivatives.values, exact)
+}
+
+/// The `M`, `K`, `U` of a decoupled form in the scalar `P`.
+pub type FormOf<P, const N: usize> = (SMatrix<P, N, N>, SMatrix<P, N, N>, SMatrix<P, N, 2>);
+
+/// (2.104a-c) from the groups `g` and the derivative table `t` in any
+/// scalar: as printed (`exact = false`; signs restored, `U0` read as
+/// `Vref`) or with every erratum corrected (`exact = true`). With `f64`
+/// these are [`printed_longitudinal`] and [`corrected_longitudinal`]; with
+/// the symbols of a trace, their formulas.
+pub fn hand_longitudinal<P: Scalar>(
+    g: &Groups<P>,
+    t: &SMatrix<P, 6, 13>,
+    exact: bool,
+) -> FormOf<P, 4> {
     let d = |c: usize, a: usize| t[(c, a)];
+    let zero = P::zero();
+    let one = P::one();
     let (x, z, m) = (coef::CX, coef::CZ, coef::CM);
     let (ct, st) = (g.theta0.cos(), g.theta0.sin());
     // exact-only terms: the udot column (zero on the chessboard of (2.88))
     // and U0/Vref in the Z-q entry (erratum E1).
-    let ud = |c: usize| if exact { d(c, arg::UDOT) } else { 0.0 };
-    let u0_over_v = if exact { g.u0 / g.vref } else { 1.0 };
+    let ud = |c: usize| if exact { d(c, arg::UDOT) } else { zero };
+    let u0_over_v = if exact { g.u0 / g.vref } else { one };
     #[rustfmt::skip]
-    let mm = SMatrix::<f64, 4, 4>::new(
-        g.m1 - g.c1 * ud(x), -g.c1 * d(x, arg::ALPHADOT),        0.0,   0.0,
-        -g.c1 * ud(z),       g.m1 - g.c1 * d(z, arg::ALPHADOT),  0.0,   0.0,
-        -g.c1 * ud(m),       -g.c1 * d(m, arg::ALPHADOT),        g.jy1, 0.0,
-        0.0,                 0.0,                                0.0,   1.0,
+    let mm = SMatrix::<P, 4, 4>::new(
+        g.m1 - g.c1 * ud(x), -g.c1 * d(x, arg::ALPHADOT),        zero,   zero,
+        -g.c1 * ud(z),       g.m1 - g.c1 * d(z, arg::ALPHADOT),  zero,   zero,
+        -g.c1 * ud(m),       -g.c1 * d(m, arg::ALPHADOT),        g.jy1, zero,
+        zero,                 zero,                                zero,   one,
     );
     #[rustfmt::skip]
-    let kk = SMatrix::<f64, 4, 4>::new(
+    let kk = SMatrix::<P, 4, 4>::new(
         -d(x, arg::U),              -d(x, arg::ALPHA) + g.m1 * g.q0, -g.c1 * d(x, arg::Q) + g.m1 * g.w0 / g.vref,    g.m1 * g.g / g.vref * ct,
         -d(z, arg::U) - g.m1 * g.q0, -d(z, arg::ALPHA),              -g.c1 * d(z, arg::Q) - g.m1 * u0_over_v,        g.m1 * g.g / g.vref * st,
-        -d(m, arg::U),              -d(m, arg::ALPHA),               -g.c1 * d(m, arg::Q),                           0.0,
-        0.0,                        0.0,                             -1.0,                                           0.0,
+        -d(m, arg::U),              -d(m, arg::ALPHA),               -g.c1 * d(m, arg::Q),                           zero,
+        zero,                        zero,                             -one,                                           zero,
     );
     #[rustfmt::skip]
-    let uu = SMatrix::<f64, 4, 2>::new(
+    let uu = SMatrix::<P, 4, 2>::new(
         d(x, arg::DT), d(x, arg::DE),
         d(z, arg::DT), d(z, arg::DE),
         d(m, arg::DT), d(m, arg::DE),
-        0.0,           0.0,
+        zero,           zero,
     );
     (mm, kk, uu)
 }
 
 fn lat_hand(ac: &DerivativeAircraft, exact: bool) -> Form<5> {
-    let g = Groups::of(ac);
-    let t = &ac.derivatives.values;
+    hand_lateral(&Groups::of(ac), &ac.derivatives.values, exact)
+}
+
+/// (2.111a-c) from the groups `g` and the derivative table `t` in any
+/// scalar, as printed (`exact = false`; `Jy1` of (2.105c)) or corrected
+/// ([`hand_longitudinal`]).
+pub fn hand_lateral<P: Scalar>(g: &Groups<P>, t: &SMatrix<P, 6, 13>, exact: bool) -> FormOf<P, 5> {
     let d = |c: usize, a: usize| t[(c, a)];
+    let zero = P::zero();
+    let one = P::one();
     let (y, l, n) = (coef::CY, coef::CL, coef::CN);
     let (ct, st) = (g.theta0.cos(), g.theta0.sin());
-    let u0_over_v = if exact { g.u0 / g.vref } else { 1.0 };
+    let u0_over_v = if exact { g.u0 / g.vref } else { one };
     let jy = if exact { g.jy1_lateral } else { g.jy1 };
-    let kin_r_phi = if exact { -g.q0 } else { 0.0 };
+    let kin_r_phi = if exact { -g.q0 } else { zero };
     #[rustfmt::skip]
-    let mm = SMatrix::<f64, 5, 5>::new(
-        g.m1 - g.b1 * d(y, arg::BETADOT), 0.0,     0.0,     0.0, 0.0,
-        -g.b1 * d(l, arg::BETADOT),       g.jx1,   -g.jxz1, 0.0, 0.0,
-        -g.b1 * d(n, arg::BETADOT),       -g.jxz1, g.jz1,   0.0, 0.0,
-        0.0,                              0.0,     0.0,     1.0, -st,
-        0.0,                              0.0,     0.0,     0.0, ct,
+    let mm = SMatrix::<P, 5, 5>::new(
+        g.m1 - g.b1 * d(y, arg::BETADOT), zero,     zero,     zero, zero,
+        -g.b1 * d(l, arg::BETADOT),       g.jx1,   -g.jxz1, zero, zero,
+        -g.b1 * d(n, arg::BETADOT),       -g.jxz1, g.jz1,   zero, zero,
+        zero,                              zero,     zero,     one, -st,
+        zero,                              zero,     zero,     zero, ct,
     );
     #[rustfmt::skip]
-    let kk = SMatrix::<f64, 5, 5>::new(
-        -d(y, arg::BETA), -g.b1 * d(y, arg::P) - g.m1 * g.w0 / g.vref, -g.b1 * d(y, arg::R) + g.m1 * u0_over_v, -g.m1 * g.g / g.vref * ct, 0.0,
-        -d(l, arg::BETA), -g.b1 * d(l, arg::P) - g.q0 * g.jxz1,        -g.b1 * d(l, arg::R) + g.q0 * (g.jz1 - jy), 0.0,                    0.0,
-        -d(n, arg::BETA), -g.b1 * d(n, arg::P) + g.q0 * (jy - g.jx1),  -g.b1 * d(n, arg::R) + g.q0 * g.jxz1,    0.0,                       0.0,
-        0.0,              -1.0,                                        0.0,                                     0.0,                       0.0,
-        0.0,              0.0,                                         -1.0,                                    kin_r_phi,                 0.0,
+    let kk = SMatrix::<P, 5, 5>::new(
+        -d(y, arg::BETA), -g.b1 * d(y, arg::P) - g.m1 * g.w0 / g.vref, -g.b1 * d(y, arg::R) + g.m1 * u0_over_v, -g.m1 * g.g / g.vref * ct, zero,
+        -d(l, arg::BETA), -g.b1 * d(l, arg::P) - g.q0 * g.jxz1,        -g.b1 * d(l, arg::R) + g.q0 * (g.jz1 - jy), zero,                    zero,
+        -d(n, arg::BETA), -g.b1 * d(n, arg::P) + g.q0 * (jy - g.jx1),  -g.b1 * d(n, arg::R) + g.q0 * g.jxz1,    zero,                       zero,
+        zero,              -one,                                        zero,                                     zero,                       zero,
+        zero,              zero,                                         -one,                                    kin_r_phi,                 zero,
     );
     #[rustfmt::skip]
-    let uu = SMatrix::<f64, 5, 2>::new(
+    let uu = SMatrix::<P, 5, 2>::new(
         d(y, arg::DA), d(y, arg::DR),
         d(l, arg::DA), d(l, arg::DR),
         d(n, arg::DA), d(n, arg::DR),
-        0.0,           0.0,
-        0.0,           0.0,
+        zero,           zero,
+        zero,           zero,
     );
     (mm, kk, uu)
 }

@@ -105,6 +105,51 @@ pub enum Command {
     /// Write the stability and control derivatives of a nonlinear aircraft
     /// at a trim as a derivative aircraft file (same A and B).
     Derivatives(DerivativesArgs),
+    /// The chapter's model as formulas: M, K, U (and A, B) of the
+    /// longitudinal or lateral form at the reference (2.92), or the full
+    /// 9-state model at a general reference, derived from the residual by
+    /// the symbolic scalar; `--errata` the chapter's errata as formulas.
+    Symbolic(SymbolicArgs),
+}
+
+/// The form of `flightlin symbolic`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum SymbolicFormArg {
+    /// `(u, alpha, q, theta)`, `(dT, de)` at (2.92) (2.101).
+    Longitudinal,
+    /// `(beta, p, r, phi, psi)`, `(da, dr)` at (2.92) (2.108).
+    Lateral,
+    /// The dimensional 9-state model at a general reference.
+    Full,
+}
+
+/// The output syntax of `flightlin symbolic`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum SymbolicFormatArg {
+    /// Aligned matrices under their row and column names.
+    Text,
+    /// LaTeX bmatrix equations with the chapter's symbols.
+    Latex,
+    /// One JSON object (formulas as plain infix strings).
+    Json,
+}
+
+/// Arguments of `flightlin symbolic`.
+#[derive(Debug, Args)]
+pub struct SymbolicArgs {
+    /// Which matrices.
+    #[arg(long, value_enum, default_value_t = SymbolicFormArg::Longitudinal)]
+    pub form: SymbolicFormArg,
+    /// Output syntax.
+    #[arg(long, value_enum, default_value_t = SymbolicFormatArg::Text)]
+    pub format: SymbolicFormatArg,
+    /// Add A = -M^-1 K and B = M^-1 U (longitudinal and lateral forms only).
+    #[arg(long)]
+    pub ab: bool,
+    /// Print the errata of (2.104), (2.111) as formulas: printed, exact,
+    /// their difference, and the assumptions that make it vanish.
+    #[arg(long)]
+    pub errata: bool,
 }
 
 /// Arguments of `flightlin trim`.
@@ -318,6 +363,24 @@ impl Command {
                 flight::trim_output(&ac, &cond, density, a.format == OutputFormat::Json)
             }
             Command::Sweep(a) => flight::sweep_cmd(a),
+            Command::Symbolic(a) => {
+                use crate::analysis::symbolic::Form;
+                use crate::io::symbolic::{symbolic_output, SymbolicFormat, SymbolicRequest};
+                symbolic_output(&SymbolicRequest {
+                    form: match a.form {
+                        SymbolicFormArg::Longitudinal => Form::Longitudinal,
+                        SymbolicFormArg::Lateral => Form::Lateral,
+                        SymbolicFormArg::Full => Form::Full,
+                    },
+                    format: match a.format {
+                        SymbolicFormatArg::Text => SymbolicFormat::Text,
+                        SymbolicFormatArg::Latex => SymbolicFormat::Latex,
+                        SymbolicFormatArg::Json => SymbolicFormat::Json,
+                    },
+                    ab: a.ab,
+                    errata: a.errata,
+                })
+            }
             Command::Derivatives(a) => {
                 refuse_twelve_state(
                     &a.flight,

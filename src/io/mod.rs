@@ -12,4 +12,5 @@ pub mod aircraft_file;
 pub mod export;
 pub mod plot;
 pub mod report;
+pub mod symbolic;
 pub mod verify;

@@ -181,7 +181,9 @@ fn expr() -> impl Strategy<Value = E> {
             (inner.clone(), inner.clone()).prop_map(|(a, b)| E::Add(Box::new(a), Box::new(b))),
             (inner.clone(), inner.clone()).prop_map(|(a, b)| E::Mul(Box::new(a), Box::new(b))),
             // divide only by Vref-powers or 1 + x^2 (never zero)
-            inner.clone().prop_map(|a| E::Div(Box::new(a), Box::new(E::Sym(4)))),
+            inner
+                .clone()
+                .prop_map(|a| E::Div(Box::new(a), Box::new(E::Sym(4)))),
         ]
     })
 }

@@ -29,8 +29,10 @@
 //! (its parameters symbols) and the reference coefficients of
 //! [`crate::aero::stability_derivatives::reference_coefficients_of`].
 
+pub mod errata;
 pub mod normal;
 pub mod print;
+pub mod state_space;
 
 use crate::aero::stability_derivatives::{
     reference_coefficients_of, DerivativeTable, Geometry, LinearAero, N_ARGUMENTS, N_COEFFICIENTS,

@@ -12,6 +12,7 @@
 //! `Jy1*c1/b1`, never as a wrong group.
 
 use super::normal::{int, Atom, AtomKind, Atoms, Monomial, Poly, RatFn, Relations};
+use super::state_space::{state_space, Quotient, StateSpace};
 use super::{Derivation, Form};
 use crate::model::symbolic::{Graph, Node, NodeId};
 use num_rational::BigRational;
@@ -194,7 +195,7 @@ impl Formulas {
             }
         }
         let mut out: Vec<String> = used.into_iter().collect();
-        out.sort_by_key(|n| (rank(n), n.clone()));
+        out.sort_by_key(|n| (rank(n), order(n), n.clone()));
         out
     }
 
@@ -241,6 +242,93 @@ impl Formulas {
         out
     }
 
+    /// `A = -M^-1 K`, `B = M^-1 U` of a decoupled form (`None` for the
+    /// full form, or where `M` is singular identically).
+    pub fn state_space(&mut self) -> Option<StateSpace> {
+        if self.form == Form::Full {
+            return None;
+        }
+        let rel = self.relations();
+        state_space(&self.mats[0], &self.mats[1], &self.mats[2], &rel)
+    }
+
+    /// A quotient printed: its numerator, over its factors when it has
+    /// any.
+    pub fn quotient_text(&self, q: &Quotient, style: Style) -> String {
+        let n = write_ratfn(self, &q.num, style);
+        if q.factors.is_empty() || n == "0" {
+            return n;
+        }
+        let fs: Vec<String> = q
+            .factors
+            .iter()
+            .map(|f| {
+                let s = write_poly(self, f, style);
+                if f.terms.len() > 1 {
+                    format!("({s})")
+                } else {
+                    s
+                }
+            })
+            .collect();
+        let multi_num = q.num.num.terms.len() > 1 || n.contains('/');
+        match style {
+            Style::Plain => {
+                let n = if multi_num { format!("({n})") } else { n };
+                let d = fs.join("*");
+                if fs.len() > 1 || !d.starts_with('(') {
+                    format!("{n}/({d})")
+                } else {
+                    format!("{n}/{d}")
+                }
+            }
+            Style::Latex => format!("\\frac{{{n}}}{{{}}}", fs.join(" ")),
+        }
+    }
+
+    /// The value of a quotient.
+    pub fn quotient_value(&self, q: &Quotient, value: &dyn Fn(&str) -> Option<f64>) -> f64 {
+        self.eval(&q.to_ratfn(), value)
+    }
+
+    /// A formula with the common monomial factor of its numerator's terms
+    /// taken out: `m1*(U0 - Vref)/Vref` rather than `m1*U0/Vref - m1`.
+    pub fn factored_text(&self, r: &RatFn, style: Style) -> String {
+        let content = r.num.monomial_content();
+        if r.num.terms.len() < 2 || content.is_empty() {
+            return write_ratfn(self, r, style);
+        }
+        let Some(rest) = r.num.div_monomial(&content) else {
+            return write_ratfn(self, r, style);
+        };
+        let up: Vec<(Atom, i64)> = content.iter().map(|(a, e)| (*a, *e as i64)).collect();
+        let outer = write_term(self, &BigRational::one(), &up, style);
+        let inner = write_poly(self, &rest, style);
+        let (open, close, mul) = match style {
+            Style::Plain => ("(", ")", "*"),
+            Style::Latex => ("\\left(", "\\right)", " "),
+        };
+        let body = format!("{outer}{mul}{open}{inner}{close}");
+        if r.den == Poly::one() {
+            return body;
+        }
+        let den = match r.den.as_term() {
+            Some((m, c)) if c.is_one() && m.len() == 1 && m[0].1 == 1 => {
+                self.atom_text(m[0].0, style)
+            }
+            _ => format!("{open}{}{close}", write_poly(self, &r.den, style)),
+        };
+        match style {
+            Style::Plain => format!("{body}/{den}"),
+            Style::Latex => format!("\\frac{{{body}}}{{{den}}}"),
+        }
+    }
+
+    /// A polynomial printed.
+    pub fn poly_text(&self, p: &Poly, style: Style) -> String {
+        write_poly(self, p, style)
+    }
+
     fn atom_text(&self, a: Atom, style: Style) -> String {
         match &self.atoms.list[a as usize] {
             AtomKind::Symbol(n) => name_text(n, style),
@@ -284,15 +372,24 @@ pub fn group_value(name: &str, value: &dyn Fn(&str) -> Option<f64>) -> Option<f6
 fn rank(name: &str) -> u8 {
     if GROUP_NAMES.contains(&name) {
         0
-    } else if name == "g" {
-        1
     } else if name == "Vref" || super::REFERENCE_NAMES.contains(&name) {
         2
     } else if name.starts_with('C') && name.contains('_') {
         4
     } else {
-        5
+        // g and the other parameters
+        1
     }
+}
+
+/// The position of a name in the chapter's order (groups as in
+/// [`GROUP_NAMES`], the reference as in the state vector); others last.
+fn order(name: &str) -> usize {
+    let fixed = [
+        "m1", "c1", "b1", "Jx1", "Jy1", "Jz1", "Jxz1", "m", "rho", "S", "b", "c", "Jx", "Jy", "Jz",
+        "Jxz", "g", "Vref", "U0", "V0", "W0", "p0", "q0", "r0", "phi0", "theta0", "psi0",
+    ];
+    fixed.iter().position(|n| *n == name).unwrap_or(fixed.len())
 }
 
 /// What each name means, for the JSON `symbols` and the text legend.
@@ -331,7 +428,7 @@ pub fn meaning(name: &str) -> String {
         return fixed.to_string();
     }
     match name.split_once('_') {
-        Some((c, a)) => format!("stability/control derivative dC{} / d{a} (2.87)", &c[1..]),
+        Some((c, a)) => format!("stability or control derivative d {c} / d {a} (2.87)"),
         None => String::new(),
     }
 }
@@ -412,7 +509,7 @@ fn write_term(f: &Formulas, c: &BigRational, up: &[(Atom, i64)], style: Style) -
         den.push(cd);
     }
     let mut factors: Vec<(Atom, i64)> = up.to_vec();
-    factors.sort_by_key(|(a, _)| (f.atom_rank(*a), f.atom_text(*a, Style::Plain)));
+    factors.sort_by_key(|(a, _)| f.atom_key(*a));
     for (a, e) in factors {
         let t = f.atom_text(a, style);
         let p = e.unsigned_abs();
@@ -456,6 +553,17 @@ fn write_term(f: &Formulas, c: &BigRational, up: &[(Atom, i64)], style: Style) -
 }
 
 impl Formulas {
+    /// The printing order of an atom's factors: rank, the chapter's order,
+    /// the text.
+    fn atom_key(&self, a: Atom) -> (u8, usize, String) {
+        let text = self.atom_text(a, Style::Plain);
+        let o = match &self.atoms.list[a as usize] {
+            AtomKind::Symbol(n) => order(n),
+            AtomKind::Node(_) => usize::MAX,
+        };
+        (self.atom_rank(a), o, text)
+    }
+
     fn atom_rank(&self, a: Atom) -> u8 {
         match &self.atoms.list[a as usize] {
             AtomKind::Symbol(n) => rank(n),
@@ -482,10 +590,7 @@ fn terms_over_monomial(
     }
     out.sort_by_key(|(_, e)| {
         let has_derivative = e.iter().any(|(a, _)| f.atom_rank(*a) == 4);
-        let key: Vec<(u8, String)> = e
-            .iter()
-            .map(|(a, _)| (f.atom_rank(*a), f.atom_text(*a, Style::Plain)))
-            .collect();
+        let key: Vec<(u8, usize, String)> = e.iter().map(|(a, _)| f.atom_key(*a)).collect();
         (!has_derivative, key)
     });
     out

@@ -90,6 +90,19 @@ impl Trace {
         })
     }
 
+    /// Start a trace on this thread that adds to an existing graph (the
+    /// same symbols and subexpressions are the same nodes). `None` when a
+    /// trace is already active here.
+    pub fn resume(graph: Graph) -> Option<Trace> {
+        let t = Trace::new()?;
+        CURRENT.with(|c| {
+            if let Some((_, g)) = c.borrow_mut().as_mut() {
+                *g = graph;
+            }
+        });
+        Some(t)
+    }
+
     /// A symbol named `name` with the sample value `sample`.
     pub fn symbol(&self, name: &str, sample: f64) -> Sym {
         let id = with_graph(self.generation, |g| g.symbol(name));
