@@ -103,30 +103,12 @@ impl Formulas {
                 })
                 .collect()
         };
-        let mut mats = [
+        let mats = [
             conv(&mut atoms, &d.m),
             conv(&mut atoms, &d.k),
             conv(&mut atoms, &d.u),
         ];
-        if d.form != Form::Full {
-            for (base, factors, coef) in group_rules() {
-                let Some(a) = atoms.find(base) else { continue };
-                let mut mono: Monomial =
-                    factors.iter().map(|(n, e)| (atoms.symbol(n), *e)).collect();
-                mono.sort_unstable();
-                let r = RatFn::poly(Poly::term(mono, coef));
-                for mat in mats.iter_mut() {
-                    for row in mat.iter_mut() {
-                        for e in row.iter_mut() {
-                            if let Some(s) = e.substitute(a, &r) {
-                                *e = s;
-                            }
-                        }
-                    }
-                }
-            }
-        }
-        Formulas {
+        let mut f = Formulas {
             form: d.form,
             graph: d.graph.clone(),
             atoms,
@@ -134,7 +116,41 @@ impl Formulas {
             states: d.states.clone(),
             inputs: d.inputs.clone(),
             mats,
+        };
+        if d.form != Form::Full {
+            let mut mats = std::mem::take(&mut f.mats);
+            for mat in mats.iter_mut() {
+                for row in mat.iter_mut() {
+                    for e in row.iter_mut() {
+                        *e = f.in_groups(e);
+                    }
+                }
+            }
+            f.mats = mats;
         }
+        f
+    }
+
+    /// `r` with the base symbols `m, c, b, Jx, Jy, Jz, Jxz` replaced by the
+    /// chapter's groups (module docs); a formula without them is returned
+    /// as it is.
+    pub fn in_groups(&mut self, r: &RatFn) -> RatFn {
+        let mut out = r.clone();
+        for (base, factors, coef) in group_rules() {
+            let Some(a) = self.atoms.find(base) else {
+                continue;
+            };
+            let mut mono: Monomial = factors
+                .iter()
+                .map(|(n, e)| (self.atoms.symbol(n), *e))
+                .collect();
+            mono.sort_unstable();
+            let g = RatFn::poly(Poly::term(mono, coef));
+            if let Some(s) = out.substitute(a, &g) {
+                out = s;
+            }
+        }
+        out
     }
 
     /// The side relations of these formulas' atoms (`sin^2 + cos^2 = 1`,
@@ -386,7 +402,7 @@ fn rank(name: &str) -> u8 {
 /// [`GROUP_NAMES`], the reference as in the state vector); others last.
 fn order(name: &str) -> usize {
     let fixed = [
-        "m1", "c1", "b1", "Jx1", "Jy1", "Jz1", "Jxz1", "m", "rho", "S", "b", "c", "Jx", "Jy", "Jz",
+        "m1", "Jx1", "Jy1", "Jz1", "Jxz1", "c1", "b1", "m", "rho", "S", "b", "c", "Jx", "Jy", "Jz",
         "Jxz", "g", "Vref", "U0", "V0", "W0", "p0", "q0", "r0", "phi0", "theta0", "psi0",
     ];
     fixed.iter().position(|n| *n == name).unwrap_or(fixed.len())
