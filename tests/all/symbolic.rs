@@ -347,3 +347,279 @@ fn only_chessboard_derivatives_appear() {
         }
     }
 }
+
+// ---- the command line: `flightlin symbolic` ----
+
+fn flightlin(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_flightlin"))
+        .args(args)
+        .output()
+        .expect("flightlin runs")
+}
+
+fn json_of(args: &[&str]) -> serde_json::Value {
+    let out = flightlin(args);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("JSON")
+}
+
+/// The names a formula may use: the aircraft file's, the reference's and
+/// the groups.
+fn allowed_names() -> Vec<String> {
+    let mut v: Vec<String> = [
+        "m", "S", "b", "c", "rho", "g", "Jx", "Jy", "Jz", "Jxz", "Vref", "U0", "V0", "W0", "p0",
+        "q0", "r0", "phi0", "theta0", "psi0", "m1", "c1", "b1", "Jx1", "Jy1", "Jz1", "Jxz1",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    v.extend(DerivativeTable::all_names());
+    v
+}
+
+/// Evaluate a JSON formula with `exmex` (a parser independent of the
+/// crate's printer) at the symbols' values; groups from the base symbols.
+fn eval_expr(expr: &str, v: &dyn Fn(&str) -> Option<f64>) -> f64 {
+    use exmex::prelude::*;
+    let e = exmex::parse::<f64>(expr).unwrap_or_else(|err| panic!("`{expr}`: {err}"));
+    let allowed = allowed_names();
+    let vals: Vec<f64> = e
+        .var_names()
+        .iter()
+        .map(|n| {
+            assert!(
+                allowed.contains(n),
+                "`{n}` in `{expr}` is not an allowed name"
+            );
+            v(n).or_else(|| flightlin::analysis::symbolic::print::group_value(n, v))
+                .unwrap_or_else(|| panic!("no value for {n}"))
+        })
+        .collect();
+    e.eval(&vals).unwrap()
+}
+
+fn json_matrix(
+    v: &serde_json::Value,
+    key: &str,
+    values: &dyn Fn(&str) -> Option<f64>,
+) -> Vec<Vec<f64>> {
+    v[key]
+        .as_array()
+        .unwrap_or_else(|| panic!("{key}"))
+        .iter()
+        .map(|r| {
+            r.as_array()
+                .unwrap()
+                .iter()
+                .map(|e| eval_expr(e.as_str().unwrap(), values))
+                .collect()
+        })
+        .collect()
+}
+
+/// The JSON of both decoupled forms (with `--ab`) and of the full form,
+/// evaluated by an independent expression parser at random aircraft and
+/// references, equals the dual-number matrices, `A` and `B` included.
+#[test]
+fn cli_json_formulas_evaluate_to_the_dual_number_matrices() {
+    use proptest::strategy::ValueTree;
+    use proptest::test_runner::TestRunner;
+    let lon = json_of(&[
+        "symbolic",
+        "--form",
+        "longitudinal",
+        "--format",
+        "json",
+        "--ab",
+    ]);
+    let lat = json_of(&["symbolic", "--form", "lateral", "--format", "json", "--ab"]);
+    let full = json_of(&["symbolic", "--form", "full", "--format", "json"]);
+    for (v, form) in [(&lon, "longitudinal"), (&lat, "lateral"), (&full, "full")] {
+        let keys: Vec<&str> = v.as_object().unwrap().keys().map(|k| k.as_str()).collect();
+        let mut want = vec![
+            "form",
+            "reference",
+            "states",
+            "inputs",
+            "rows",
+            "conditions",
+            "symbols",
+            "M",
+            "K",
+            "U",
+        ];
+        if form != "full" {
+            want.extend(["A", "B"]);
+        }
+        let mut k2 = keys.clone();
+        k2.sort();
+        want.sort();
+        assert_eq!(k2, want, "{form}");
+        assert_eq!(v["form"], form);
+        for n in v["symbols"].as_object().unwrap().keys() {
+            assert!(allowed_names().contains(n), "{n}");
+        }
+    }
+    let mut runner = TestRunner::deterministic();
+    let strat = aircraft_with(symmetric_reference(), derivative_table(true, true));
+    let gstrat = aircraft_with(general_reference(), derivative_table(true, true));
+    for _ in 0..24 {
+        let ac = strat.new_tree(&mut runner).unwrap().current();
+        let vals = values(&ac);
+        let lin = linearize_aircraft(&ac.rigid_aircraft(), &ac.reference.x0(), &SVector::zeros())
+            .unwrap();
+        let s = ChapterScaling::of(&ac);
+        let plon = project_longitudinal(&lin, &s).unwrap();
+        let plat = project_lateral(&lin, &s).unwrap();
+        for (v, nums) in [
+            (
+                &lon,
+                [
+                    dm(&plon.m),
+                    dm(&plon.k),
+                    dm(&plon.u),
+                    dm(&plon.a),
+                    dm(&plon.b),
+                ],
+            ),
+            (
+                &lat,
+                [
+                    dm(&plat.m),
+                    dm(&plat.k),
+                    dm(&plat.u),
+                    dm(&plat.a),
+                    dm(&plat.b),
+                ],
+            ),
+        ] {
+            for (key, num) in ["M", "K", "U", "A", "B"].iter().zip(nums.iter()) {
+                // A and B: 1e-12 of the matrix's largest entry per entry
+                // (an entry of A is a sum of products of several formulas)
+                let sym = json_matrix(v, key, &vals);
+                let scale = num.abs().max();
+                for (i, r) in sym.iter().enumerate() {
+                    for (j, x) in r.iter().enumerate() {
+                        let n = num[(i, j)];
+                        assert!(
+                            (x - n).abs() <= 1e-10 * (x.abs().max(n.abs())) + 1e-12 * scale,
+                            "{}[{}][{}] = {} vs {}",
+                            key,
+                            i,
+                            j,
+                            x,
+                            n
+                        );
+                    }
+                }
+            }
+        }
+        let g = gstrat.new_tree(&mut runner).unwrap().current();
+        let gl =
+            linearize_aircraft(&g.rigid_aircraft(), &g.reference.x0(), &SVector::zeros()).unwrap();
+        let gv = values(&g);
+        for (key, num) in [("M", dm(&gl.m)), ("K", dm(&gl.k)), ("U", dm(&gl.u))] {
+            assert_close(key, &json_matrix(&full, key, &gv), &num);
+        }
+    }
+}
+
+/// `--errata` lists exactly the entries of `docs/errata.md` (E1-E6; E6 is
+/// a column of three entries), each vanishing under the assumption the
+/// table names.
+#[test]
+fn cli_errata_are_exactly_the_entries_of_docs_errata() {
+    let v = json_of(&["symbolic", "--errata", "--format", "json"]);
+    let got: Vec<(String, Vec<String>)> = v
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| {
+            (
+                e["entry"].as_str().unwrap().to_string(),
+                e["vanishes_when"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|s| s.as_str().unwrap().to_string())
+                    .collect(),
+            )
+        })
+        .collect();
+    // docs/errata.md's table rows: `| E1 | (2.104b) K_LON[Z][q] | ...`
+    let doc =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/errata.md")).unwrap();
+    let mut want: Vec<String> = Vec::new();
+    for line in doc.lines().filter(|l| l.starts_with("| E")) {
+        let entry = line.split('|').nth(2).unwrap().trim();
+        let entry = entry.split_once(' ').unwrap().1; // drop "(2.104b)"
+        if let Some(col) = entry.strip_prefix("M_LON column ") {
+            for r in ["X", "Z", "M"] {
+                want.push(format!("M_LON[{r}][{col}]"));
+            }
+        } else {
+            want.push(entry.to_string());
+        }
+    }
+    let mut names: Vec<String> = got.iter().map(|(e, _)| e.clone()).collect();
+    names.sort();
+    want.sort();
+    assert_eq!(names, want);
+    let when = |e: &str| got.iter().find(|(n, _)| n == e).unwrap().1.clone();
+    assert_eq!(when("K_LON[Z][q]"), vec!["W0 = 0"]);
+    assert_eq!(when("K_LAT[Y][r]"), vec!["W0 = 0"]);
+    assert_eq!(when("K_LAT[L][r]"), vec!["q0 = 0", "b = c"]);
+    assert_eq!(when("K_LAT[N][p]"), vec!["q0 = 0", "b = c"]);
+    assert_eq!(when("K_LAT[kin_r][phi]"), vec!["q0 = 0"]);
+    assert_eq!(when("M_LON[X][u]"), vec!["zero udot derivatives"]);
+}
+
+/// Bad options: an unknown form or format is a usage error (exit 2)
+/// listing the valid values; `--ab` with the full form is refused.
+#[test]
+fn cli_symbolic_bad_options() {
+    let out = flightlin(&["symbolic", "--form", "longitudinl"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("longitudinal") && err.contains("lateral") && err.contains("full"),
+        "{err}"
+    );
+    let out = flightlin(&["symbolic", "--format", "yaml"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("text") && err.contains("latex") && err.contains("json"),
+        "{err}"
+    );
+    let out = flightlin(&["symbolic", "--form", "full", "--ab"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--ab"));
+}
+
+/// The text and LaTeX views: every entry under its row and column, the
+/// chapter's symbols in LaTeX.
+#[test]
+fn cli_symbolic_text_and_latex() {
+    let out = flightlin(&["symbolic", "--form", "lateral"]);
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("K_LAT:"), "{text}");
+    assert!(
+        text.lines()
+            .any(|l| l.starts_with("L ") && l.contains("-b1*Cl_r + Jz1*q0 - Jy1*c1*q0/b1")),
+        "{text}"
+    );
+    let out = flightlin(&["symbolic", "--form", "longitudinal", "--format", "latex"]);
+    let tex = String::from_utf8(out.stdout).unwrap();
+    assert!(
+        tex.contains("\\begin{bmatrix}")
+            && tex.contains("C_{Z_{q}}")
+            && tex.contains("C_{Z_{\\dot\\alpha}}")
+            && tex.contains("m_1"),
+        "{tex}"
+    );
+}

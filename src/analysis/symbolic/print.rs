@@ -612,7 +612,32 @@ fn terms_over_monomial(
     out
 }
 
+/// True when a term's text starts with a power (`c1^2*...`): after a
+/// leading unary minus, `-c1^2` reads as `-(c1^2)` in the usual
+/// precedence but as `(-c1)^2` in some parsers (exmex's), so the output
+/// avoids that form.
+fn starts_with_power(t: &str) -> bool {
+    let first = t.split(['*', '/', ' ']).next().unwrap_or("");
+    first.contains('^')
+}
+
 fn join_terms(terms: &[(BigRational, String)], style: Style) -> String {
+    let mut terms = terms.to_vec();
+    if style == Style::Plain
+        && terms
+            .first()
+            .is_some_and(|(c, t)| c.is_negative() && starts_with_power(t))
+    {
+        // a positive term first, or the power in parentheses
+        if let Some(k) = terms.iter().position(|(c, _)| !c.is_negative()) {
+            let t = terms.remove(k);
+            terms.insert(0, t);
+        } else if let Some((_, t)) = terms.first_mut() {
+            let (head, tail) = t.split_at(t.find(['*', '/']).unwrap_or(t.len()));
+            *t = format!("({head}){tail}");
+        }
+    }
+    let terms = &terms[..];
     let mut s = String::new();
     for (k, (c, t)) in terms.iter().enumerate() {
         let neg = c.is_negative();
