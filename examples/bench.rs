@@ -9,7 +9,9 @@
 //!   starts along each speed row (`W4_s`) and every point cold (`W4_cold_s`);
 //! * W5: largest relative difference of `A`, `B` against a second, explicit
 //!   derivation (`linearize::state_space_explicit`);
-//! * `residual_ns`: one `f64` evaluation of the residual, the floor.
+//! * `residual_ns`: one `f64` evaluation of the residual, the floor;
+//! * `symbolic_ms`: the symbolic derivation of both chapter forms (all 100
+//!   entries of `M`, `K`, `U`, in the normal form and the groups).
 //!
 //! `cargo run --profile perf --example bench -- --json` prints one JSON object
 //! on stdout; without `--json` a readable table. `--quick` runs a few
@@ -233,6 +235,23 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let (w4_s, w4_trimmed) = run(true)?;
     let (w4_cold_s, w4_cold_trimmed) = run(false)?;
     let points = (grid * grid) as f64;
+    // the symbolic derivation of both chapter forms (all 100 entries of M,
+    // K, U, in the normal form and the groups): median of single runs
+    let symbolic_ms = {
+        use flightlin::analysis::symbolic::print::Formulas;
+        use flightlin::analysis::symbolic::{derive, Form};
+        let reps = if quick { 3 } else { 41 };
+        let mut times: Vec<f64> = (0..reps)
+            .map(|_| {
+                let t0 = std::time::Instant::now();
+                let fs = [Form::Longitudinal, Form::Lateral].map(|f| Formulas::of(&derive(f)));
+                black_box(&fs);
+                t0.elapsed().as_secs_f64() * 1e3
+            })
+            .collect();
+        times.sort_by(f64::total_cmp);
+        times[times.len() / 2]
+    };
 
     if json {
         println!(
@@ -248,6 +267,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 "W4_threads": threads,
                 "W5_max_rel_err": w5,
                 "residual_ns": residual_ns,
+                "symbolic_ms": symbolic_ms,
             })
         );
     } else {
@@ -269,6 +289,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         println!("W4 sweep {grid}x{grid} warm     {w4_s:>10.4} s    ({:.0} points/s, {w4_trimmed} trimmed, {threads} threads)", points / w4_s);
         println!("W4 sweep {grid}x{grid} cold     {w4_cold_s:>10.4} s    ({:.0} points/s, {w4_cold_trimmed} trimmed)", points / w4_cold_s);
         println!("W5 max rel err A, B     {w5:>10.2e}");
+        println!("symbolic chapter forms  {symbolic_ms:>10.2} ms   (both, 100 entries, derived and in the groups)");
     }
     Ok(())
 }

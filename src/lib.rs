@@ -14,9 +14,9 @@
 //!
 //! | layer | what lives there | may use |
 //! |---|---|---|
-//! | [`model`] | the scalar, kinematics, rigid body, gravity, atmosphere, the aerodynamics interface, the residual `F(x', x, u)` | nothing above |
+//! | [`model`] | the scalar (numbers, dual numbers, the tracing scalar of [`model::symbolic`]), kinematics, rigid body, gravity, atmosphere, the aerodynamics interface, the residual `F(x', x, u)` | nothing above |
 //! | [`aero`] | aerodynamic models: the chapter's derivative model, the coefficient build-up | `model` |
-//! | [`analysis`] | linearization, the chapter's forms, trim, sweeps, modes, responses, sensitivities, derivative extraction | `model`, `aero` |
+//! | [`analysis`] | linearization, the chapter's forms, symbolic linearization, trim, sweeps, modes, responses, sensitivities, derivative extraction | `model`, `aero` |
 //! | [`io`] | aircraft files, exports, reports, plots, hand-linearization checks | `model`, `aero`, `analysis` |
 //! | [`cli`] | the command line | every layer |
 //!
@@ -33,11 +33,11 @@
 //! | (2.37) reference conditions of a nonlinear aircraft | [`analysis::trim`] |
 //! | (2.65)-(2.89) nondimensional form, stability and control derivatives, chessboard | [`aero::stability_derivatives`], [`analysis::extract`] |
 //! | (2.90)-(2.112) decoupled longitudinal and lateral-directional models | [`analysis::chapter`], [`analysis::modes`] |
+//! | (2.38)-(2.112) the same matrices as formulas, derived from the residual | [`analysis::symbolic`] |
 //!
-//! The modules of before the layout (`flightlin::trim`, `flightlin::scalar`,
-//! ...) are still re-exported at the crate root under their old names, so
-//! that code written against them keeps compiling; new code should use the
-//! layered paths.
+//! Flat aliases (`flightlin::trim`, `flightlin::scalar`, ...) are
+//! re-exported at the crate root, hidden from the documentation; new code
+//! uses the layered paths.
 #![deny(missing_docs)]
 #![forbid(unsafe_code)]
 
@@ -51,11 +51,11 @@ pub mod text;
 
 pub use error::{Error, Result};
 
-// The flat paths of before the layout, kept so that existing code compiles.
+// Flat aliases of the layered paths (hidden).
 #[doc(hidden)]
 pub use aero::stability_derivatives;
-/// The build-up model and its file reader under their path of before the
-/// layout ([`aero::buildup`] and [`io::aircraft_file::buildup`]).
+/// The build-up model and its file reader under a flat alias
+/// ([`aero::buildup`] and [`io::aircraft_file::buildup`]).
 #[doc(hidden)]
 pub mod buildup {
     pub use crate::aero::buildup::*;

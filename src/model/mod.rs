@@ -1,8 +1,8 @@
 //! The model layer: the chapter's rigid aircraft as equations, generic over
 //! the scalar.
 //!
-//! What lives here: the scalar bound and the crate's own dual number
-//! ([`scalar`], [`jet`]), the 3-2-1 Euler kinematics ([`kinematics`],
+//! What lives here: the scalar bound, the crate's own dual number and the
+//! tracing scalar ([`scalar`], [`jet`], [`symbolic`]), the 3-2-1 Euler kinematics ([`kinematics`],
 //! (2.1)-(2.5)), the rigid body ([`rigid_body`], (2.6)-(2.30)), gravity
 //! ([`gravity`], (2.33)-(2.34)), the standard atmosphere ([`atmosphere`]),
 //! the interface to the models of aerodynamic and propulsive actions

@@ -145,7 +145,7 @@ fn chapter_entries_read_as_the_chapter_prints_them() {
     let lon = formulas(Form::Longitudinal);
     let t = |f: &Formulas, w: usize, i: usize, j: usize| f.text(&f.mats[w][i][j], Style::Plain);
     assert_eq!(t(lon, 1, 1, 2), "-c1*CZ_q - m1*U0/Vref"); // K_LON[Z][q], E1
-    assert_eq!(t(lon, 0, 1, 1), "-c1*CZ_alphadot + m1"); // M_LON[Z][alpha]
+    assert_eq!(t(lon, 0, 1, 1), "m1 - c1*CZ_alphadot"); // M_LON[Z][alpha]
     assert_eq!(t(lon, 1, 0, 3), "m1*g*cos(theta0)/Vref"); // K_LON[X][theta]
     assert_eq!(t(lon, 0, 2, 2), "Jy1");
     let lat = formulas(Form::Lateral);

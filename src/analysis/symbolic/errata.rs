@@ -149,6 +149,7 @@ pub fn errata(style: Style) -> Vec<FormulaErratum> {
             } else {
                 f.states.clone()
             };
+            #[allow(clippy::needless_range_loop)]
             for i in 0..f.rows.len() {
                 for j in 0..cols.len() {
                     let (p, e) = (&printed[w][i][j], &f.mats[w][i][j].clone());

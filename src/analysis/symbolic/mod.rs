@@ -2,7 +2,7 @@
 //! tracing scalar [`crate::model::symbolic::Sym`] with every parameter a
 //! symbol, differentiated on its graph, and printed as formulas.
 //!
-//! * [`derive`]: the full dimensional `M`, `K`, `U` (2.38)-(2.64) at a
+//! * [`derive()`]: the full dimensional `M`, `K`, `U` (2.38)-(2.64) at a
 //!   general reference (`U0, V0, W0, p0, q0, r0, phi0, theta0, psi0` all
 //!   free) with the chessboard derivatives of (2.88), or the chapter's
 //!   longitudinal and lateral-directional forms (2.101), (2.108) at the
@@ -11,7 +11,7 @@
 //! * [`normal`]: the exact normal form (rational functions with exact
 //!   rational coefficients, reduced modulo `sin^2 + cos^2 = 1` and
 //!   `Vref^2 = U0^2 + V0^2 + W0^2`) that decides equality.
-//! * [`print`]: the formulas rewritten into the chapter's groups `m1, c1,
+//! * [`mod@print`]: the formulas rewritten into the chapter's groups `m1, c1,
 //!   b1, Jx1, Jy1, Jz1, Jxz1` (2.105), (2.112) and printed as text, LaTeX
 //!   or JSON.
 //!

@@ -52,9 +52,12 @@ pub struct Formulas {
     pub mats: [Vec<Vec<RatFn>>; 3],
 }
 
-/// The substitutions of the groups: `(base, [(factor, power)], rational
+/// One substitution of a group: `(base, [(factor, power)], rational
 /// coefficient)`.
-fn group_rules() -> Vec<(&'static str, Vec<(&'static str, u32)>, BigRational)> {
+type GroupRule = (&'static str, Vec<(&'static str, u32)>, BigRational);
+
+/// The substitutions of the groups.
+fn group_rules() -> Vec<GroupRule> {
     let half = BigRational::new(1.into(), 2.into());
     let one = BigRational::one();
     vec![
@@ -319,7 +322,7 @@ impl Formulas {
         };
         let up: Vec<(Atom, i64)> = content.iter().map(|(a, e)| (*a, *e as i64)).collect();
         let outer = write_term(self, &BigRational::one(), &up, style);
-        let inner = write_poly(self, &rest, style);
+        let inner = write_poly_positive_first(self, &rest, style);
         let (open, close, mul) = match style {
             Style::Plain => ("(", ")", "*"),
             Style::Latex => ("\\left(", "\\right)", " "),
@@ -609,6 +612,18 @@ fn terms_over_monomial(
         let key: Vec<(u8, usize, String)> = e.iter().map(|(a, _)| f.atom_key(*a)).collect();
         (!has_derivative, key)
     });
+    // as the chapter writes `m1 - c1 CZ_alphadot`: a positive term of
+    // groups alone goes before a leading negative one
+    if out.first().is_some_and(|(c, _)| c.is_negative()) {
+        if let Some(k) = out.iter().position(|(c, e)| {
+            !c.is_negative()
+                && !e.is_empty()
+                && e.iter().all(|(a, x)| *x > 0 && f.atom_rank(*a) == 0)
+        }) {
+            let t = out.remove(k);
+            out.insert(0, t);
+        }
+    }
     out
 }
 
@@ -657,6 +672,26 @@ fn join_terms(terms: &[(BigRational, String)], style: Style) -> String {
 fn write_poly(f: &Formulas, p: &Poly, style: Style) -> String {
     let one = (Vec::new(), BigRational::one());
     let terms = terms_over_monomial(f, p, (&one.0, &one.1));
+    let parts: Vec<(BigRational, String)> = terms
+        .iter()
+        .map(|(c, e)| (c.clone(), write_term(f, c, e, style)))
+        .collect();
+    if parts.is_empty() {
+        "0".into()
+    } else {
+        join_terms(&parts, style)
+    }
+}
+
+/// [`write_poly`] with a positive term first when there is one (`U0 -
+/// Vref`, not `-Vref + U0`).
+fn write_poly_positive_first(f: &Formulas, p: &Poly, style: Style) -> String {
+    let one = (Vec::new(), BigRational::one());
+    let mut terms = terms_over_monomial(f, p, (&one.0, &one.1));
+    if let Some(k) = terms.iter().position(|(c, _)| !c.is_negative()) {
+        let t = terms.remove(k);
+        terms.insert(0, t);
+    }
     let parts: Vec<(BigRational, String)> = terms
         .iter()
         .map(|(c, e)| (c.clone(), write_term(f, c, e, style)))

@@ -480,7 +480,7 @@ impl FlightCondition {
                 "is not finite; must be a finite airspeed greater than 0 m/s",
             );
         }
-        if !(self.airspeed > 0.0) {
+        if self.airspeed <= 0.0 {
             return bad("airspeed", self.airspeed, "must be greater than 0 m/s");
         }
         atm.check_altitude(self.altitude)?;
