@@ -191,31 +191,22 @@ impl FlightArgs {
     }
 }
 
-/// Which bound of [`FlightCondition::validate`] a refused value of `field`
-/// violates, as the head of the message (`"not finite; "`, `"too large:
-/// at most ... ; "`, `"too small: at least ...; "`), empty when none of the
-/// known ones: the condition's own reason says the range, this says on
-/// which side of it the value lies.
+/// Which bound of [`FlightCondition::validate`] a refused altitude
+/// violates, as the head of the message (`"not finite; "`, `"too high: at
+/// most ... ; "`, `"too low: at least ...; "`), empty otherwise (the
+/// condition's own reasons name the bound of the other fields).
 fn bound_violated(field: &str, value: f64) -> String {
     use crate::model::atmosphere::{MAX_ALTITUDE, MIN_ALTITUDE};
     if !value.is_finite() {
         return "not finite; ".into();
     }
     match field {
-        "airspeed" if value <= 0.0 => "too small: must be greater than 0 m/s; ".into(),
         "altitude" if value < MIN_ALTITUDE => {
             format!("too low: at least {} m; ", text::compact(MIN_ALTITUDE))
         }
         "altitude" if value > MAX_ALTITUDE => {
             format!("too high: at most {} m; ", text::compact(MAX_ALTITUDE))
         }
-        "gamma" | "bank" | "beta" if value >= std::f64::consts::FRAC_PI_2 => {
-            "too large: must be less than pi/2 rad (90 deg); ".into()
-        }
-        "gamma" | "bank" | "beta" if value <= -std::f64::consts::FRAC_PI_2 => {
-            "too small: must be greater than -pi/2 rad (-90 deg); ".into()
-        }
-        "load_factor" if value < 1.0 => "too small: at least 1; ".into(),
         _ => String::new(),
     }
 }

@@ -1,5 +1,5 @@
 //! The teaching examples `decoupling`, `verify_hand`, `inertia_coupling`,
-//! `general_pole`, `pull_up` and `mach_thrust` run, exit with success, and print the lines
+//! `general_pole`, `pull_up`, `mach_thrust` and `symbolic_chapter` run, exit with success, and print the lines
 //! a student is told to look at, with the right values.
 //!
 //! Each example is run as `cargo run --release --quiet --example NAME`.
@@ -199,6 +199,33 @@ fn mach_thrust_trims_with_the_thrust_of_its_mach_number() {
     assert!(line(&out, "fixed density:").contains("no trim"), "{out}");
     assert!(
         line(&out, "fixed density:").contains("speed_of_sound"),
+        "{out}"
+    );
+}
+
+/// `symbolic_chapter`: the exact entries of the errata (E1, E3 as the
+/// chapter's corrected forms give them) and the errata as differences with
+/// their assumptions.
+#[test]
+fn symbolic_chapter_prints_the_formulas_and_the_errata() {
+    let out = run("symbolic_chapter");
+    assert!(out.contains("K[Z][q] = -c1*CZ_q - m1*U0/Vref"), "{out}");
+    assert!(
+        out.contains("K[L][r] = -b1*Cl_r + Jz1*q0 - Jy1*c1*q0/b1"),
+        "{out}"
+    );
+    assert!(out.contains("M[Z][alpha] = m1 - c1*CZ_alphadot"), "{out}");
+    assert!(
+        out.contains("K_LON[Z][q]: m1*(U0 - Vref)/Vref   (vanishes when W0 = 0)"),
+        "{out}"
+    );
+    assert!(
+        out.contains("K_LAT[kin_r][phi]: q0   (vanishes when q0 = 0)"),
+        "{out}"
+    );
+    assert_eq!(
+        out.lines().filter(|l| l.contains("(vanishes when")).count(),
+        8,
         "{out}"
     );
 }

@@ -623,3 +623,91 @@ fn cli_symbolic_text_and_latex() {
         "{tex}"
     );
 }
+
+/// Tracing did not change the numbers: `M, K, U, A, B` of the full model
+/// and both chapter forms at the benchmark's W1 and W3 points, the Navion
+/// and a Navion at a reference with `W0 != 0`, `q0 != 0` and `udot`
+/// derivatives, bit for bit equal to `tests/data/before_symbolic/*.json`,
+/// the output of `flightlin linearize --format json` (lossless) built from
+/// commit 9a01be6, whose numeric code has `f64` parameters and the blanket
+/// `Scalar` implementation.
+#[test]
+fn numeric_matrices_are_bit_identical_to_the_f64_parameter_code() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/before_symbolic");
+    let cases: [(&str, Vec<String>); 4] = [
+        ("navion", vec!["linearize".into()]),
+        (
+            "trainer_w1",
+            [
+                "linearize",
+                "aircraft/trainer.toml",
+                "--speed",
+                "60",
+                "--altitude",
+                "1000",
+            ]
+            .map(String::from)
+            .to_vec(),
+        ),
+        (
+            "trainer_w3",
+            [
+                "linearize",
+                "aircraft/trainer.toml",
+                "--speed",
+                "60",
+                "--altitude",
+                "1000",
+                "--turn-rate",
+                "0.1",
+            ]
+            .map(String::from)
+            .to_vec(),
+        ),
+        (
+            "navion_w0_q0",
+            vec!["linearize".into(), format!("{dir}/navion_w0_q0.toml")],
+        ),
+    ];
+    for (name, mut args) in cases {
+        args.extend(["--format".to_string(), "json".to_string()]);
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_flightlin"))
+            .args(&args)
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let now: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let before: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(format!("{dir}/{name}.json")).unwrap())
+                .unwrap();
+        let mut compared = 0;
+        for part in ["full", "longitudinal", "lateral"] {
+            if before[part].is_null() {
+                assert!(now[part].is_null(), "{name} {part}");
+                continue;
+            }
+            for key in ["M", "K", "U", "A", "B"] {
+                let (a, b) = (&before[part][key], &now[part][key]);
+                let (ra, rb) = (a.as_array().unwrap(), b.as_array().unwrap());
+                assert_eq!(ra.len(), rb.len());
+                for (x, y) in ra.iter().zip(rb) {
+                    for (p, q) in x.as_array().unwrap().iter().zip(y.as_array().unwrap()) {
+                        let (p, q) = (p.as_f64().unwrap(), q.as_f64().unwrap());
+                        assert_eq!(
+                            p.to_bits(),
+                            q.to_bits(),
+                            "{name} {part}.{key}: {p:e} vs {q:e}"
+                        );
+                        compared += 1;
+                    }
+                }
+            }
+        }
+        assert!(compared > 100, "{name}: {compared}");
+    }
+}

@@ -136,6 +136,10 @@ pub fn printed_formulas(f: &mut Formulas) -> [Vec<Vec<RatFn>>; 3] {
 
 /// Every erratum of (2.104) and (2.111), in order (longitudinal first,
 /// then `M`, `K`, `U`, row by row).
+///
+/// # Panics
+///
+/// As [`derive`], when the calling thread holds a [`Trace`].
 pub fn errata(style: Style) -> Vec<FormulaErratum> {
     let mut out = Vec::new();
     for form in [Form::Longitudinal, Form::Lateral] {

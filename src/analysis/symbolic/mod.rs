@@ -218,6 +218,11 @@ fn trace_residual(t: &Trace) -> (Vec<Sym>, [Vec<Sym>; 3], Vec<Sym>) {
 }
 
 /// Derive the matrices of `form` from the traced residual.
+///
+/// # Panics
+///
+/// When the calling thread holds a [`Trace`] of its own (a derivation
+/// needs the thread's trace for itself).
 pub fn derive(form: Form) -> Derivation {
     let t = Trace::new().unwrap_or_else(|| {
         // a trace left active on this thread by a caller: the derivation

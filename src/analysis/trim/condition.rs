@@ -463,13 +463,13 @@ impl FlightCondition {
                 bad(
                     field,
                     v,
-                    "must be less than pi/2 = 1.5708 rad (90 deg), the vertical",
+                    "too large: must be less than pi/2 = 1.5708 rad (90 deg), the vertical",
                 )
             } else {
                 bad(
                     field,
                     v,
-                    "must be greater than -pi/2 = -1.5708 rad (-90 deg), the vertical",
+                    "too small: must be greater than -pi/2 = -1.5708 rad (-90 deg), the vertical",
                 )
             }
         };
@@ -477,11 +477,15 @@ impl FlightCondition {
             return bad(
                 "airspeed",
                 self.airspeed,
-                "is not finite; must be a finite airspeed greater than 0 m/s",
+                "is not finite; must be a finite, positive airspeed (greater than 0 m/s)",
             );
         }
         if self.airspeed <= 0.0 {
-            return bad("airspeed", self.airspeed, "must be greater than 0 m/s");
+            return bad(
+                "airspeed",
+                self.airspeed,
+                "too small: must be positive (greater than 0 m/s)",
+            );
         }
         atm.check_altitude(self.altitude)?;
         angle("gamma", self.gamma)?;
@@ -502,7 +506,7 @@ impl FlightCondition {
                 TurnSpec::LoadFactor(n) if n < 1.0 => bad(
                     "load_factor",
                     n,
-                    "must be at least 1: a level turn's load factor is 1/cos(bank) >= 1",
+                    "too small: must be at least 1 (a level turn's load factor is 1/cos(bank))",
                 ),
                 _ => Ok(()),
             },
