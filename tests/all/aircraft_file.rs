@@ -586,6 +586,7 @@ fn guide_command_examples_run() {
             include_str!("../../docs/aircraft-files.md"),
         ),
         ("docs/library.md", include_str!("../../docs/library.md")),
+        ("docs/symbolic.md", include_str!("../../docs/symbolic.md")),
     ];
     // Shell words, with double quotes grouping ("dutch roll").
     fn words(line: &str) -> Vec<String> {
