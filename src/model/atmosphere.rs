@@ -103,27 +103,17 @@ fn troposphere_density<D: Scalar>(h: D) -> D {
     ((lift::<D>(T0) - h * LAPSE_RATE) * (1.0 / T0)).powf(DENSITY_EXPONENT) * RHO0
 }
 
-/// Whether `h` (m) is at or below the tropopause: the branch of the two
-/// layers, noted on the scalar ([`Scalar::assume`]) so that a trace records
-/// which layer its formulas hold in.
-#[inline(always)]
-fn below_tropopause<D: Scalar>(h: D) -> bool {
-    let below = h.re() <= TROPOPAUSE;
-    if D::TRACED {
-        h.assume(if below { Cmp::Le } else { Cmp::Gt }, TROPOPAUSE);
-    }
-    below
-}
-
 /// Temperature `T(h)` (K) at geopotential altitude `h` (m): `288.15 -
 /// 0.0065 h` up to 11000 m, `216.65` above. Derivative one-sided at 11000 m
 /// (from below). Range not checked: see [`check_altitude`].
 pub fn temperature<D: Scalar>(h: D) -> D {
-    if below_tropopause(h) {
-        lift::<D>(T0) - h * LAPSE_RATE
-    } else {
-        lift::<D>(T11)
-    }
+    D::select(
+        h,
+        Cmp::Le,
+        TROPOPAUSE,
+        || lift::<D>(T0) - h * LAPSE_RATE,
+        || lift::<D>(T11),
+    )
 }
 
 /// Density `rho(h)` (kg/m^3) at geopotential altitude `h` (m):
@@ -131,11 +121,13 @@ pub fn temperature<D: Scalar>(h: D) -> D {
 /// T11))` above. Continuous at 11000 m, derivative one-sided there (from
 /// below). Range not checked: see [`check_altitude`].
 pub fn density<D: Scalar>(h: D) -> D {
-    if below_tropopause(h) {
-        troposphere_density(h)
-    } else {
-        ((h - TROPOPAUSE) * (-G0 / (R_AIR * T11))).exp() * rho11()
-    }
+    D::select(
+        h,
+        Cmp::Le,
+        TROPOPAUSE,
+        || troposphere_density(h),
+        || ((h - TROPOPAUSE) * (-G0 / (R_AIR * T11))).exp() * rho11(),
+    )
 }
 
 /// Static pressure `p = rho R T` (Pa) at geopotential altitude `h` (m), the

@@ -40,6 +40,28 @@ pub trait Scalar: DualNum<Primitive = f64> + Copy + nalgebra::Scalar {
     fn assume(&self, op: Cmp, rhs: f64) {
         let _ = (op, rhs);
     }
+
+    /// A piecewise choice, `if lhs op rhs { then() } else { other() }`: a
+    /// number takes the branch of its value (one closure runs, so this is
+    /// the plain `if` on `.re()`); a tracing scalar runs both and records a
+    /// selection ([`crate::model::symbolic::Node::Select`]), so that its
+    /// formula is right on both sides of the switch, not only on the side
+    /// of the sample. For table segments and out-of-range policies, the
+    /// layers of an atmosphere.
+    #[inline(always)]
+    fn select(
+        lhs: Self,
+        op: Cmp,
+        rhs: f64,
+        then: impl FnOnce() -> Self,
+        other: impl FnOnce() -> Self,
+    ) -> Self {
+        if op.holds(lhs.re(), rhs) {
+            then()
+        } else {
+            other()
+        }
+    }
 }
 
 impl Scalar for f64 {}
@@ -58,6 +80,16 @@ impl Scalar for Sym {
 
     fn assume(&self, op: Cmp, rhs: f64) {
         self.record(op, rhs);
+    }
+
+    fn select(
+        lhs: Self,
+        op: Cmp,
+        rhs: f64,
+        then: impl FnOnce() -> Self,
+        other: impl FnOnce() -> Self,
+    ) -> Self {
+        Sym::select(lhs, op, rhs, then(), other())
     }
 }
 

@@ -711,3 +711,39 @@ fn numeric_matrices_are_bit_identical_to_the_f64_parameter_code() {
         assert!(compared > 100, "{name}: {compared}");
     }
 }
+
+/// A branch of a model stays a branch: the ISA density traced at a sample
+/// in the troposphere is a selection whose formula gives the density, and
+/// its derivative on the graph the dual-number derivative, on both sides
+/// of the tropopause.
+#[test]
+fn a_traced_branch_is_right_on_both_sides() {
+    use flightlin::model::atmosphere::density;
+    use flightlin::model::symbolic::Trace;
+    use num_dual::Dual64;
+    let t = Trace::new().unwrap();
+    let h = t.symbol("h", 5000.0);
+    let rho = density(h);
+    let (hid, rid) = (h.id(), rho.id());
+    let mut g = t.finish();
+    let d = g.diff(rid, hid, &mut std::collections::HashMap::new());
+    for alt in [
+        0.0, 3000.0, 10_999.0, 11_000.0, 11_001.0, 15_000.0, 20_000.0,
+    ] {
+        let v = |_: u32| alt;
+        let (x, dx) = (g.eval(rid, &v), g.eval(d, &v));
+        let want = density(alt);
+        let dual = density(Dual64::from_re(alt).derivative());
+        assert!((x - want).abs() <= 1e-15 * want, "{alt}: {x} vs {want}");
+        assert!(
+            (dx - dual.eps).abs() <= 1e-13 * dual.eps.abs(),
+            "{alt}: {dx} vs {}",
+            dual.eps
+        );
+    }
+    assert!(
+        g.infix(rid).starts_with("select(h <= 11000"),
+        "{}",
+        g.infix(rid)
+    );
+}

@@ -232,6 +232,21 @@ impl Sym {
         with_graph(self.generation, |g| g.record(self.id, op, o.id));
     }
 
+    /// `if lhs op rhs { a } else { b }` as a [`super::Node::Select`] (the
+    /// sample value that of the branch the sample takes).
+    pub fn select(lhs: Sym, op: Cmp, rhs: f64, a: Sym, b: Sym) -> Sym {
+        let val = if op.holds(lhs.val, rhs) { a.val } else { b.val };
+        let id = with_graph(lhs.generation, |g| {
+            let r = g.float(rhs);
+            g.select(op, lhs.id, r, a.id, b.id)
+        });
+        Sym {
+            id,
+            val,
+            generation: lhs.generation,
+        }
+    }
+
     fn func(self, f: Func) -> Sym {
         self.unary(f.eval(self.val), |g, a| g.func(f, a))
     }
