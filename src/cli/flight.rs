@@ -784,14 +784,49 @@ fn sweep_job(a: &SweepArgs) -> Result<SweepJob> {
         },
     };
     let ac = load_nonlinear(&a.file)?;
-    let speeds = Range::parse("--speed", &a.speed)?;
-    let alts = Range::parse("--altitude", &a.altitude)?;
+    let (speeds, alts, total) = sweep_ranges(&ac, &a.speed, &a.altitude)?;
+    let bar = if std::io::IsTerminal::is_terminal(&std::io::stderr()) {
+        let b = indicatif::ProgressBar::new(total);
+        b.set_style(
+            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} points {elapsed}/{eta}")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        Some(b)
+    } else {
+        None
+    };
+    let threads = rayon::current_num_threads();
+    Ok(SweepJob {
+        ac,
+        speeds,
+        alts,
+        total,
+        json,
+        bar,
+        threads,
+        cold: a.cold,
+    })
+}
+
+/// The ranges of a sweep, `start:stop:count` (m/s, m), parsed and checked
+/// as `flightlin sweep` checks them before any point is computed (errors
+/// name `--speed` and `--altitude`): positive airspeeds the model accepts
+/// at both ends, altitudes inside the atmosphere table at both ends, and at
+/// most a billion points; with the number of points. For library callers
+/// (the Python package) that run [`sweep`] themselves.
+pub fn sweep_ranges(
+    ac: &NonlinearAircraft<BuildUp>,
+    speed: &str,
+    altitude: &str,
+) -> Result<(Range, Range, u64)> {
+    let speeds = Range::parse("--speed", speed)?;
+    let alts = Range::parse("--altitude", altitude)?;
     if speeds.start <= 0.0 {
         return Err(Error::InvalidParameter {
             field: "--speed".into(),
             reason: format!(
                 "too small: airspeeds must be positive (greater than 0 m/s), the range `{}` starts at {}",
-                a.speed,
+                speed,
                 text::compact(speeds.start)
             ),
         });
@@ -805,7 +840,7 @@ fn sweep_job(a: &SweepArgs) -> Result<SweepJob> {
                     field: "--speed".into(),
                     reason: format!(
                         "the range `{}` {end} at {} m/s: {e}",
-                        a.speed,
+                        speed,
                         text::compact(v)
                     ),
                 })?;
@@ -817,7 +852,7 @@ fn sweep_job(a: &SweepArgs) -> Result<SweepJob> {
                 field: "--altitude".into(),
                 reason: format!(
                     "the range `{}` {end} at {} m, {} the atmosphere table ({} to {} m, ISA)",
-                    a.altitude,
+                    altitude,
                     text::compact(h),
                     if h < crate::model::atmosphere::MIN_ALTITUDE {
                         "below the lowest altitude of"
@@ -846,27 +881,7 @@ fn sweep_job(a: &SweepArgs) -> Result<SweepJob> {
             })
         }
     };
-    let bar = if std::io::IsTerminal::is_terminal(&std::io::stderr()) {
-        let b = indicatif::ProgressBar::new(total);
-        b.set_style(
-            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} points {elapsed}/{eta}")
-                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-        );
-        Some(b)
-    } else {
-        None
-    };
-    let threads = rayon::current_num_threads();
-    Ok(SweepJob {
-        ac,
-        speeds,
-        alts,
-        total,
-        json,
-        bar,
-        threads,
-        cold: a.cold,
-    })
+    Ok((speeds, alts, total))
 }
 
 /// Run a sweep and return its text (the data when no `--out`, else a
