@@ -80,7 +80,7 @@ def to_pandas(result: Mapping[str, Any]) -> Any:
     install it when it is missing.
     """
     try:
-        import pandas
+        import pandas  # type: ignore[import-untyped]
     except ImportError as e:  # pragma: no cover - depends on the environment
         raise ImportError(
             "to_pandas() needs pandas, which could not be imported; install it with `pip install pandas`"
