@@ -82,6 +82,19 @@ impl Condition {
         }
         Ok(())
     }
+
+    /// Refuse a flight condition for a derivative aircraft, as `flightlin
+    /// modes` does (its message).
+    fn refuse_modes(&self, py: Python<'_>) -> PyResult<()> {
+        if self.args().any() {
+            return Err(input_error(
+                py,
+                "--speed",
+                "flight-condition options are for nonlinear aircraft; a derivative aircraft has its reference in the file",
+            ));
+        }
+        Ok(())
+    }
 }
 
 /// An aircraft: a derivative aircraft (the chapter's model, linearized at
@@ -361,7 +374,7 @@ impl Aircraft {
         );
         let groups = match &self.kind {
             Kind::Derivative(ac) => {
-                c.refuse(py)?;
+                c.refuse_modes(py)?;
                 let r = modes_report(ac, AircraftClass::I, Category::B).or_raise(py)?;
                 vec![("longitudinal", r.longitudinal), ("lateral", r.lateral)]
             }

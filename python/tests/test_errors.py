@@ -99,6 +99,9 @@ def test_input_error_conditions_and_aircraft_kinds(cli):
         flightlin.default_aircraft().linearize(speed=50.0)
     assert str(e.value) == cli.error("linearize", NAVION, "--speed", "50")
     with pytest.raises(flightlin.InputError) as e:
+        flightlin.default_aircraft().modes(speed=50.0)
+    assert str(e.value) == cli.error("modes", NAVION, "--speed", "50")
+    with pytest.raises(flightlin.InputError) as e:
         flightlin.load(TRAINER).linearize()
     assert str(e.value) == cli.error("linearize", TRAINER)
     assert e.value.field == "--speed"
