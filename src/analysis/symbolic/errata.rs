@@ -139,7 +139,7 @@ pub fn printed_formulas(f: &mut Formulas) -> [Vec<Vec<RatFn>>; 3] {
 ///
 /// # Panics
 ///
-/// As [`derive`], when the calling thread holds a [`Trace`].
+/// As [`derive()`], when the calling thread holds a [`Trace`].
 pub fn errata(style: Style) -> Vec<FormulaErratum> {
     let mut out = Vec::new();
     for form in [Form::Longitudinal, Form::Lateral] {
