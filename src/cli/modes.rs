@@ -12,7 +12,8 @@ use crate::analysis::modes::{
 use crate::analysis::position::{linearize12, state12, NAMES_12};
 use crate::analysis::trim::{trim, FlightCondition, TrimOptions};
 use crate::error::{Error, Result};
-use crate::io::verify::{load_hand, parse_hand, verify, Mismatch};
+use crate::io::verify::exact::verify_exact;
+use crate::io::verify::{load_hand, parse_hand};
 use crate::text::human;
 use nalgebra::SVector;
 use std::fmt::Write as _;
@@ -356,7 +357,9 @@ pub const CHAPTER_HAND_FILES: [(&str, &str); 2] = [
     ),
 ];
 
-/// Verify hand files; returns the report text and whether all entries agree.
+/// Verify hand files: each entry decided exactly and checked at random
+/// points ([`verify_exact`]); returns the report text and whether all
+/// entries agree.
 pub fn verify_text(hands: &[(String, Option<String>)], samples: usize) -> Result<(String, bool)> {
     let mut s = String::new();
     let mut clean = true;
@@ -365,40 +368,9 @@ pub fn verify_text(hands: &[(String, Option<String>)], samples: usize) -> Result
             Some(t) => parse_hand(path, t)?,
             None => load_hand(path)?,
         };
-        let ms: Vec<Mismatch> = verify(&h, samples, 0x5eed)?;
-        let _ = writeln!(
-            s,
-            "{path} ({:?} form): {} entr{} differ from the exact linearization",
-            h.form,
-            ms.len(),
-            if ms.len() == 1 { "y" } else { "ies" }
-        );
-        for m in &ms {
-            clean = false;
-            let erratum = crate::io::report::errata_for(
-                &m.matrix,
-                match h.form {
-                    crate::io::verify::HandForm::Longitudinal => "LON",
-                    crate::io::verify::HandForm::Lateral => "LAT",
-                },
-                m.row_name,
-                m.col_name,
-            );
-            let _ = writeln!(
-                s,
-                "  {}[{}][{}] ({} row, {} column) = \"{}\": {} ; e.g. yours {:.10e}, exact {:.10e}{}",
-                m.matrix,
-                m.row,
-                m.col,
-                m.row_name,
-                m.col_name,
-                m.text,
-                m.conditions.join("; "),
-                m.user_value,
-                m.exact_value,
-                if erratum.is_empty() { String::new() } else { format!("  [{}]", erratum.join(", ")) }
-            );
-        }
+        let report = verify_exact(&h, samples, 0x5eed)?;
+        clean &= report.differing().is_empty();
+        s.push_str(&report.text());
     }
     Ok((s, clean))
 }

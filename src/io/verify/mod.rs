@@ -2,10 +2,12 @@
 //!
 //! A hand file (TOML) holds a user's `M`, `K`, `U` (or `A`, `B`) of the
 //! chapter's longitudinal form (2.101) or lateral form (2.108), each entry a
-//! number or an expression in the named parameters ([`symbols`]): the
-//! chapter's groups `m1, c1, b1, Jx1, Jy1, Jz1, Jxz1` (2.105), (2.112), the
-//! reference `Vref, U0, W0, q0, theta0, g`, the raw `m, rho, S, b, c, Jx, Jy,
-//! Jz, Jxz`, and every derivative name (`CX_u`, `Cm_alphadot`, ...):
+//! number or an expression ([`expr`]: numbers, names, `+ - * / ^`,
+//! parentheses, `sin cos tan sqrt` and a few other functions) in the named
+//! parameters ([`symbols`]): the chapter's groups `m1, c1, b1, Jx1, Jy1,
+//! Jz1, Jxz1` (2.105), (2.112), the reference `Vref, U0, W0, q0, theta0, g`,
+//! the raw `m, rho, S, b, c, Jx, Jy, Jz, Jxz`, and every derivative name
+//! (`CX_u`, `Cm_alphadot`, ...):
 //!
 //! ```toml
 //! form = "longitudinal"          # or "lateral"
@@ -14,12 +16,27 @@
 //! "K[1][2]" = "-c1*CZ_q - m1*U0/Vref"   # single entries override the arrays
 //! ```
 //!
-//! [`verify`] evaluates the entries at random aircraft and references of the
-//! form (2.92), in classes that switch on one departure from the chapter's
-//! assumptions at a time (`W0 != 0`, `q0 != 0`, `udot` derivatives, `b != c`),
-//! and reports each entry that differs from the dual-number result with the
-//! user's value, the exact value and the conditions under which they differ.
-//! Expressions are parsed by `exmex`.
+//! Two independent checks:
+//!
+//! * [`exact::verify_exact`] decides each entry exactly: the expression is
+//!   built into the graph of the symbolic derivation
+//!   ([`crate::analysis::symbolic`]), brought into its normal form and
+//!   compared there with the derived formula (`A`, `B` with the symbolic
+//!   `A = -M^-1 K`, `B = M^-1 U`): equal, or not equal with the exact
+//!   formula and the difference.
+//! * [`verify`] evaluates the entries at random aircraft and references of
+//!   the form (2.92), in classes that switch on one departure from the
+//!   chapter's assumptions at a time (`W0 != 0`, `q0 != 0`, `udot`
+//!   derivatives, `b != c`), and reports each entry that differs from the
+//!   dual-number result with the user's value, the exact value and the
+//!   conditions under which they differ. Expressions are evaluated there by
+//!   `exmex`, from the same parsed tree.
+//!
+//! [`exact::verify_exact`] runs both and reports a disagreement between
+//! them as an error of flightlin.
+
+pub mod exact;
+pub mod expr;
 
 use crate::aero::stability_derivatives::{
     arg, DerivativeAircraft, DerivativeTable, Geometry, Reference, N_ARGUMENTS, N_COEFFICIENTS,
@@ -79,8 +96,29 @@ impl HandForm {
 pub enum HandEntry {
     /// A number.
     Number(f64),
-    /// An expression, with its text.
-    Expr(String, Box<FlatEx<f64>>),
+    /// An expression.
+    Expr(Box<HandExpr>),
+}
+
+/// An expression entry: its text, its parsed tree ([`expr::Expr`]) and
+/// that tree compiled by `exmex` for the random-point check.
+#[derive(Debug, Clone)]
+pub struct HandExpr {
+    /// The text as written.
+    pub text: String,
+    /// The parsed tree.
+    pub tree: expr::Expr,
+    flat: FlatEx<f64>,
+}
+
+impl HandEntry {
+    /// The entry as written (a number in Rust's shortest form).
+    pub fn text(&self) -> String {
+        match self {
+            HandEntry::Number(x) => format!("{x}"),
+            HandEntry::Expr(e) => e.text.clone(),
+        }
+    }
 }
 
 /// A hand-derived model read from a file.
@@ -105,6 +143,18 @@ pub fn symbols() -> Vec<String> {
     .collect();
     v.extend(DerivativeTable::all_names());
     v
+}
+
+/// The valid names, described in groups, for an error message.
+pub fn valid_names_text() -> String {
+    use crate::aero::stability_derivatives::{ARGUMENT_NAMES, COEFFICIENT_NAMES};
+    format!(
+        "the groups m1, c1, b1, Jx1, Jy1, Jz1, Jxz1; the reference Vref, U0, W0, q0, theta0, g; \
+         the parameters m, rho, S, b, c, Jx, Jy, Jz, Jxz; and the derivatives COEF_ARG with COEF \
+         one of {} and ARG one of {} (CX_u, Cm_alphadot, ...)",
+        COEFFICIENT_NAMES.join(", "),
+        ARGUMENT_NAMES.join(", ")
+    )
 }
 
 fn symbol_values(ac: &DerivativeAircraft) -> std::collections::HashMap<String, f64> {
@@ -171,28 +221,30 @@ fn parse_entry(
         toml::Value::Float(x) => finite_number(path, &format!("{at}`{key}`"), *x),
         toml::Value::Integer(i) => finite_number(path, &format!("{at}`{key}`"), *i as f64),
         toml::Value::String(s) => {
-            let e = exmex::parse::<f64>(s).map_err(|e| {
-                file_err(
-                    path,
-                    format!("{at}`{key}` = \"{s}\": cannot parse the expression: {e}"),
-                )
-            })?;
-            for name in e.var_names() {
+            let bad = |what: String| file_err(path, format!("{at}`{key}` = \"{s}\": {what}"));
+            let tree =
+                expr::parse(s).map_err(|e| bad(format!("cannot parse the expression: {e}")))?;
+            for name in tree.names() {
                 if !known.iter().any(|k| k == name) {
-                    let near = known
-                        .iter()
-                        .map(|k| (strsim::levenshtein(k, name), k))
-                        .min_by_key(|x| x.0)
-                        .filter(|x| x.0 <= 2)
-                        .map(|x| format!(" (did you mean `{}`?)", x.1))
+                    let near = crate::text::suggest(name, known.iter().map(String::as_str))
+                        .map(|k| format!(" (did you mean `{k}`?)"))
                         .unwrap_or_default();
-                    return Err(file_err(
-                        path,
-                        format!("{at}`{key}` = \"{s}\": unknown symbol `{name}`{near}"),
-                    ));
+                    return Err(bad(format!(
+                        "unknown symbol `{name}`{near}; valid names: {}",
+                        valid_names_text()
+                    )));
                 }
             }
-            Ok(HandEntry::Expr(s.clone(), Box::new(e)))
+            let flat = exmex::parse::<f64>(&tree.exmex_text()).map_err(|e| {
+                bad(format!(
+                    "cannot evaluate the expression (exmex, an error of flightlin): {e}"
+                ))
+            })?;
+            Ok(HandEntry::Expr(Box::new(HandExpr {
+                text: s.clone(),
+                tree,
+                flat,
+            })))
         }
         other => Err(file_err(
             path,
@@ -419,14 +471,15 @@ pub fn load_hand(path: &str) -> Result<HandModel> {
 fn eval_entry(e: &HandEntry, vals: &std::collections::HashMap<String, f64>) -> Result<f64> {
     match e {
         HandEntry::Number(x) => Ok(*x),
-        HandEntry::Expr(text, ex) => {
-            let args: Vec<f64> = ex
+        HandEntry::Expr(e) => {
+            let args: Vec<f64> = e
+                .flat
                 .var_names()
                 .iter()
                 .map(|n| vals.get(n).copied().unwrap_or(f64::NAN))
                 .collect();
-            ex.eval(&args).map_err(|err| Error::InvalidParameter {
-                field: text.clone(),
+            e.flat.eval(&args).map_err(|err| Error::InvalidParameter {
+                field: e.text.clone(),
                 reason: format!("cannot evaluate: {err}"),
             })
         }
@@ -601,11 +654,53 @@ pub struct Mismatch {
     pub conditions: Vec<String>,
 }
 
+/// One entry of a hand model at one random point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Point {
+    /// Index into [`HandModel::matrices`].
+    pub matrix: usize,
+    /// Row index.
+    pub row: usize,
+    /// Column index.
+    pub col: usize,
+    /// The user's value.
+    pub user: f64,
+    /// The dual-number value.
+    pub exact: f64,
+    /// The scale of the comparison (the row's largest exact value).
+    pub scale: f64,
+    /// True where the random-point check finds them different.
+    pub differs: bool,
+}
+
+/// One random point of [`verify`]: the symbols' values there and every
+/// entry's values.
+pub(crate) struct Sample<'a> {
+    /// The symbols' values (base symbols and groups).
+    pub values: &'a std::collections::HashMap<String, f64>,
+    /// Every entry of the hand model there.
+    pub points: &'a [Point],
+}
+
+/// The tolerance of the random-point check, relative to the row's scale.
+const RANDOM_TOLERANCE: f64 = 1e-9;
+
 /// Compare a hand model with the exact linearization over `samples` random
 /// aircraft per condition (deterministic for a given `seed`). Returns every
 /// mismatching entry with the conditions under which it differs; empty means
-/// the hand model is exact wherever tested.
+/// the hand model is exact wherever tested. This is the random-point check
+/// alone; [`exact::verify_exact`] decides the entries exactly as well.
 pub fn verify(hand: &HandModel, samples: usize, seed: u64) -> Result<Vec<Mismatch>> {
+    verify_with(hand, samples, seed, &mut |_| Ok(()))
+}
+
+/// [`verify`], calling `on_sample` at every random point.
+pub(crate) fn verify_with(
+    hand: &HandModel,
+    samples: usize,
+    seed: u64,
+    on_sample: &mut dyn FnMut(&Sample) -> Result<()>,
+) -> Result<Vec<Mismatch>> {
     let conds = [
         Condition::ChapterAssumptions,
         Condition::W0NonZero,
@@ -614,7 +709,8 @@ pub fn verify(hand: &HandModel, samples: usize, seed: u64) -> Result<Vec<Mismatc
     ];
     let mut out: Vec<Mismatch> = Vec::new();
     let differs = |user: f64, exact: f64, scale: f64| {
-        !user.is_finite() || (user - exact).abs() > 1e-9 * scale.max(exact.abs()).max(1e-300)
+        !user.is_finite()
+            || (user - exact).abs() > RANDOM_TOLERANCE * scale.max(exact.abs()).max(1e-300)
     };
     for cond in conds {
         for b_eq_c in [false, true] {
@@ -624,7 +720,8 @@ pub fn verify(hand: &HandModel, samples: usize, seed: u64) -> Result<Vec<Mismatc
                 let ac = random_aircraft(&mut rng, cond, b_eq_c);
                 let vals = symbol_values(&ac);
                 let exact = exact_matrices(hand.form, &ac)?;
-                for (name, rows) in &hand.matrices {
+                let mut points = Vec::new();
+                for (w, (name, rows)) in hand.matrices.iter().enumerate() {
                     let ex = &exact.iter().find(|e| &e.0 == name).expect("known matrix").1;
                     for (i, row) in rows.iter().enumerate() {
                         let scale = (0..ex.ncols())
@@ -632,21 +729,25 @@ pub fn verify(hand: &HandModel, samples: usize, seed: u64) -> Result<Vec<Mismatc
                             .fold(0.0, f64::max);
                         for (j, e) in row.iter().enumerate() {
                             let user = eval_entry(e, &vals)?;
-                            if differs(user, ex[(i, j)], scale)
-                                && !seen.contains(&(name.clone(), i, j))
-                            {
+                            let d = differs(user, ex[(i, j)], scale);
+                            points.push(Point {
+                                matrix: w,
+                                row: i,
+                                col: j,
+                                user,
+                                exact: ex[(i, j)],
+                                scale,
+                                differs: d,
+                            });
+                            if d && !seen.contains(&(name.clone(), i, j)) {
                                 seen.push((name.clone(), i, j));
-                                let text = match e {
-                                    HandEntry::Number(x) => format!("{x}"),
-                                    HandEntry::Expr(t, _) => t.clone(),
-                                };
                                 record(
                                     &mut out,
                                     hand.form,
                                     name,
                                     i,
                                     j,
-                                    text,
+                                    e.text(),
                                     user,
                                     ex[(i, j)],
                                     cond,
@@ -656,6 +757,10 @@ pub fn verify(hand: &HandModel, samples: usize, seed: u64) -> Result<Vec<Mismatc
                         }
                     }
                 }
+                on_sample(&Sample {
+                    values: &vals,
+                    points: &points,
+                })?;
             }
         }
     }
