@@ -46,8 +46,9 @@
 //! (2.92) at a time) is reported as not equal, with a note.
 
 use super::expr::decimal;
-use super::{verify_with, HandEntry, HandForm, HandModel, Mismatch, Sample};
+use super::{verify_with, HandEntry, HandForm, HandModel, Mismatch, Point, Sample};
 use crate::aero::stability_derivatives::{DerivativeTable, N_ARGUMENTS, N_COEFFICIENTS};
+use crate::analysis::symbolic::errata::printed_formulas;
 use crate::analysis::symbolic::normal::{Atom, AtomKind, Poly, RatFn, Relations};
 use crate::analysis::symbolic::print::{Formulas, Style};
 use crate::analysis::symbolic::state_space::{divide_exact, StateSpace};
@@ -119,6 +120,9 @@ pub struct EntryCheck {
     pub difference: Option<String>,
     /// The random-point result: `Some` when some random point differs.
     pub random: Option<Mismatch>,
+    /// True when the entry is, exactly, the chapter's printed formula of
+    /// (2.104), (2.111) (its errata are then named in the report).
+    pub chapter_printed: bool,
     /// A note on the outcome (an undecided entry, one outside the normal
     /// form, a difference no random point sees, a formula not finite at
     /// some random points).
@@ -176,24 +180,33 @@ impl ExactReport {
         let decided = self.entries.iter().filter(|e| e.decided()).count();
         let _ = writeln!(
             s,
-            "{} ({:?} form): {} entr{} differ from the exact linearization ({decided} of {} entries decided exactly; every entry also checked at {} random points)",
+            "{} ({:?} form): {} {} from the exact linearization ({decided} of {} entries decided exactly; every entry also checked at {} random points)",
             self.source,
             self.form,
             bad.len(),
-            if bad.len() == 1 { "y" } else { "ies" },
+            if bad.len() == 1 {
+                "entry differs"
+            } else {
+                "entries differ"
+            },
             self.entries.len(),
             self.points
         );
         for e in &bad {
-            let erratum = crate::io::report::errata_for(
-                &e.matrix,
-                match self.form {
-                    HandForm::Longitudinal => "LON",
-                    HandForm::Lateral => "LAT",
-                },
-                e.row_name,
-                e.col_name,
-            );
+            // the errata of the entry, where the user wrote the printed formula
+            let erratum = if !e.chapter_printed {
+                Vec::new()
+            } else {
+                crate::io::report::errata_for(
+                    &e.matrix,
+                    match self.form {
+                        HandForm::Longitudinal => "LON",
+                        HandForm::Lateral => "LAT",
+                    },
+                    e.row_name,
+                    e.col_name,
+                )
+            };
             let how = match &e.decision {
                 Decision::NotEqual => "not equal, decided exactly".to_string(),
                 Decision::Equal => "equal as formulas, but not finite at some random points".into(),
@@ -333,6 +346,8 @@ pub fn verify_exact(hand: &HandModel, samples: usize, seed: u64) -> Result<Exact
             }
         }
     }
+    // the chapter's printed formulas, to name the errata a user reproduces
+    let printed = printed_formulas(&mut f);
     // canonical forms (tan, known square roots), then the relations of
     // every atom met
     let rel0 = f.relations();
@@ -391,6 +406,11 @@ pub fn verify_exact(hand: &HandModel, samples: usize, seed: u64) -> Result<Exact
                 } else {
                     hand.form.states()[j]
                 };
+                let w = ["M", "K", "U"].iter().position(|x| x == name);
+                let chapter_printed = match (&users[k], w) {
+                    (Converted::Formula(u), Some(w)) => rel.equal(u, &printed[w][i][j]),
+                    _ => false,
+                };
                 let note = match &decision {
                     Decision::Undecided(r) => Some(format!("not decided exactly: {r}")),
                     Decision::RandomOnly(r) => Some(format!(
@@ -410,6 +430,7 @@ pub fn verify_exact(hand: &HandModel, samples: usize, seed: u64) -> Result<Exact
                     exact: exacts[k].1.clone(),
                     difference,
                     random: None,
+                    chapter_printed,
                     note,
                 });
                 diffs.push(diff);
@@ -442,40 +463,12 @@ pub fn verify_exact(hand: &HandModel, samples: usize, seed: u64) -> Result<Exact
                     undefined[k] = true;
                     continue;
                 }
-                let s = p.scale.max(p.exact.abs()).max(1e-300);
-                match (&e.decision, &diffs[k]) {
-                    (Decision::Equal, _) if p.differs => {
-                        return Err(disagreement(
-                            &hand.source,
-                            e,
-                            hand.form,
-                            "equal",
-                            p.differs,
-                            p.user,
-                            p.exact,
-                            None,
-                        ));
-                    }
-                    (Decision::NotEqual, Some(d)) => {
-                        let ev = value_of(d, &vals);
-                        if !ev.is_finite() {
-                            continue;
-                        }
-                        let r = ev.abs() / s;
-                        if (p.differs && r < VANISHES) || (!p.differs && r > SEPARATES) {
-                            return Err(disagreement(
-                                &hand.source,
-                                e,
-                                hand.form,
-                                "not equal",
-                                p.differs,
-                                p.user,
-                                p.exact,
-                                Some(ev),
-                            ));
-                        }
-                    }
-                    _ => {}
+                let ev = match (&e.decision, &diffs[k]) {
+                    (Decision::NotEqual, Some(d)) => Some(value_of(d, &vals)),
+                    _ => None,
+                };
+                if disagrees(&e.decision, p, ev) {
+                    return Err(disagreement(&hand.source, e, hand.form, p, ev));
                 }
             }
             Ok(())
@@ -729,30 +722,99 @@ fn internal(source: &str, entry: &str, what: String) -> Error {
     }
 }
 
+/// True when the exact decision and the random-point check contradict each
+/// other at one point `p` (module docs): an entry decided equal that the
+/// random-point check finds different there, or one decided not equal
+/// whose exact difference evaluates (`difference`, relative to the row's
+/// scale) clearly non-zero where the random-point check finds them equal,
+/// or vanishing where it finds them different. Points where the user's
+/// value or the difference is not finite say nothing.
+pub(crate) fn disagrees(decision: &Decision, p: &Point, difference: Option<f64>) -> bool {
+    if !p.user.is_finite() {
+        return false;
+    }
+    match decision {
+        Decision::Equal => p.differs,
+        Decision::NotEqual => {
+            let Some(d) = difference.filter(|d| d.is_finite()) else {
+                return false;
+            };
+            let r = d.abs() / p.scale.max(p.exact.abs()).max(1e-300);
+            (p.differs && r < VANISHES) || (!p.differs && r > SEPARATES)
+        }
+        _ => false,
+    }
+}
+
 fn disagreement(
     source: &str,
     e: &EntryCheck,
     form: HandForm,
-    decided: &str,
-    differs: bool,
-    user: f64,
-    exact: f64,
+    p: &Point,
     difference: Option<f64>,
 ) -> Error {
+    let decided = if e.decision == Decision::Equal {
+        "equal"
+    } else {
+        "not equal"
+    };
     internal(
         source,
         &format!("{} = {}[{}][{}] = \"{}\"", e.name(form), e.matrix, e.row, e.col, e.text),
         format!(
-            "the exact decision and the random-point check disagree: decided {decided} exactly (exact formula {}{}), but at a random point the random-point check finds yours {user:.10e} and the dual-number value {exact:.10e} ({}){}",
+            "the exact decision and the random-point check disagree: decided {decided} exactly (exact formula {}{}), but at a random point the random-point check finds yours {:.10e} and the dual-number value {:.10e} {}{}",
             e.exact,
             e.difference
                 .as_ref()
                 .map(|d| format!(", yours - exact = {d}"))
                 .unwrap_or_default(),
-            if differs { "different" } else { "equal" },
+            p.user,
+            p.exact,
+            if p.differs { "different" } else { "equal" },
             difference
                 .map(|d| format!(", where the exact difference evaluates to {d:.10e}"))
                 .unwrap_or_default()
         ),
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn point(user: f64, exact: f64, differs: bool) -> Point {
+        Point {
+            matrix: 0,
+            row: 0,
+            col: 0,
+            user,
+            exact,
+            scale: 1.0,
+            differs,
+        }
+    }
+
+    #[test]
+    fn disagreements_are_recognized() {
+        let eq = Decision::Equal;
+        let ne = Decision::NotEqual;
+        // decided equal, different at a point: a disagreement
+        assert!(disagrees(&eq, &point(1.0, 2.0, true), None));
+        assert!(!disagrees(&eq, &point(1.0, 1.0, false), None));
+        // decided equal, not finite at a point: the written form's fault
+        assert!(!disagrees(&eq, &point(f64::NAN, 1.0, true), None));
+        // decided not equal: the difference must be seen where it is non-zero
+        assert!(!disagrees(&ne, &point(1.0, 2.0, true), Some(-1.0)));
+        assert!(!disagrees(&ne, &point(1.0, 1.0, false), Some(0.0)));
+        assert!(disagrees(&ne, &point(1.0, 1.0, false), Some(0.5)));
+        assert!(disagrees(&ne, &point(1.0, 2.0, true), Some(0.0)));
+        // in the band between the tolerances, or undefined: no claim
+        assert!(!disagrees(&ne, &point(1.0, 1.0, false), Some(1e-8)));
+        assert!(!disagrees(&ne, &point(1.0, 2.0, true), Some(f64::NAN)));
+        // undecided and outside the normal form: the random points decide
+        let und = Decision::Undecided(String::new());
+        assert!(!disagrees(&und, &point(1.0, 2.0, true), None));
+        let out = Decision::RandomOnly(String::new());
+        assert!(!disagrees(&out, &point(1.0, 2.0, true), None));
+    }
 }
