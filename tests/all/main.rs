@@ -44,3 +44,4 @@ mod text_views;
 mod transfer;
 mod trim;
 mod verify;
+mod verify_exact;
