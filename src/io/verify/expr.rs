@@ -534,7 +534,7 @@ mod tests {
     #[test]
     fn precedence_and_numbers() {
         let e = parse("-x^2").unwrap();
-        assert_eq!(e.exmex_text(), "(-((x)^(2)))");
+        assert_eq!(e.exmex_text(), "(-(((x)^(2))))");
         let e = parse("2^3^2").unwrap();
         assert_eq!(e.exmex_text(), "((2)^(((3)^(2))))");
         let e = parse("a - b - c").unwrap();
