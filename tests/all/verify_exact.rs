@@ -90,7 +90,7 @@ fn the_printed_entry_is_not_equal_and_the_exact_formula_is_shown() {
     assert_eq!(e.name(r.form), "K_LON[Z][q]");
     assert_eq!(e.exact, "-c1*CZ_q - m1*U0/Vref");
     // printed - exact = -m1 + m1 U0/Vref = m1 (U0 - Vref)/Vref
-    assert_eq!(e.difference.as_deref(), Some("m1*(-Vref + U0)/Vref"));
+    assert_eq!(e.difference.as_deref(), Some("m1*(U0 - Vref)/Vref"));
     assert!(e.chapter_printed);
     // the random points see it exactly where U0 != Vref
     assert_eq!(conditions(e), vec!["when W0 != 0".to_string()]);
@@ -99,7 +99,7 @@ fn the_printed_entry_is_not_equal_and_the_exact_formula_is_shown() {
     for line in [
         "  K_LON[Z][q] = K[1][2] (Z row, q column) = \"-c1*CZ_q - m1\": not equal, decided exactly  [E1]",
         "    exact:         -c1*CZ_q - m1*U0/Vref",
-        "    yours - exact: m1*(-Vref + U0)/Vref",
+        "    yours - exact: m1*(U0 - Vref)/Vref",
     ] {
         assert!(text.lines().any(|l| l == line), "{line:?} missing:\n{text}");
     }
