@@ -80,6 +80,15 @@ fn the_same_formula_written_differently_is_decided_equal() {
         assert!(r.entries.iter().all(|e| e.decided()), "{text}");
         assert_eq!(r.entries.len(), 4 * 4 * 2 + 4 * 2);
     }
+    // sin is odd and cos even: K_LON[X][theta] = m1 g cos(theta0)/Vref,
+    // K_LON[Z][theta] = m1 g sin(theta0)/Vref (2.104b)
+    let text = corrected_lon()
+        + "\"K[0][3]\" = \"m1*g*cos(-theta0)/Vref\"\n\"K[1][3]\" = \"-m1*g*sin(-theta0)/Vref\"\n";
+    let r = check(&text, 30);
+    for j in [0, 1] {
+        assert_eq!(entry(&r, "K", j, 3).decision, Decision::Equal);
+    }
+    assert!(r.differing().is_empty(), "{}", r.text());
 }
 
 #[test]
