@@ -663,7 +663,7 @@ fn monomial_root(f: &Formulas, p: &Poly) -> Option<RatFn> {
 }
 
 /// The atoms of `a` and `b` that are neither a symbol nor the sine or
-/// cosine of a symbol, printed.
+/// cosine of a symbol, each printed with what the normal form knows of it.
 fn unrelated_atoms(f: &Formulas, a: &RatFn, b: &RatFn) -> Vec<String> {
     let atoms: BTreeSet<Atom> = [a, b]
         .iter()
@@ -672,15 +672,20 @@ fn unrelated_atoms(f: &Formulas, a: &RatFn, b: &RatFn) -> Vec<String> {
     let mut out = Vec::new();
     for x in atoms {
         if let AtomKind::Node(id) = &f.atoms.list[x as usize] {
-            let plain = match f.graph.node(*id) {
-                Node::Sin(y) | Node::Cos(y) => f.graph.symbol_name(*y).is_some(),
-                _ => false,
-            };
-            if !plain {
-                let t = f.text(&RatFn::poly(Poly::atom(x)), Style::Plain);
-                if !out.contains(&t) {
-                    out.push(t);
+            let known = match f.graph.node(*id) {
+                Node::Sin(y) | Node::Cos(y) if f.graph.symbol_name(*y).is_some() => continue,
+                Node::Sqrt(_) => "only through its square",
+                Node::Sin(_) | Node::Cos(_) => {
+                    "only through sin^2 + cos^2 = 1, not through its argument"
                 }
+                _ => "only as an unknown of its own",
+            };
+            let t = format!(
+                "`{}` {known}",
+                f.text(&RatFn::poly(Poly::atom(x)), Style::Plain)
+            );
+            if !out.contains(&t) {
+                out.push(t);
             }
         }
     }
@@ -689,13 +694,8 @@ fn unrelated_atoms(f: &Formulas, a: &RatFn, b: &RatFn) -> Vec<String> {
 
 fn undecided_reason(atoms: &[String]) -> String {
     format!(
-        "the difference does not reduce to zero, but the normal form treats {} as unknown{} tied to the other atoms only by sqrt(p)^2 = p and sin^2 + cos^2 = 1, which does not prove a non-zero difference non-zero",
-        atoms
-            .iter()
-            .map(|a| format!("`{a}`"))
-            .collect::<Vec<_>>()
-            .join(", "),
-        if atoms.len() == 1 { "" } else { "s" }
+        "the difference does not reduce to zero, which does not prove it non-zero here: the normal form knows {}",
+        atoms.join(", and ")
     )
 }
 
