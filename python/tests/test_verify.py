@@ -12,17 +12,28 @@ from conftest import need
 
 tomllib = need("tomllib")
 
-LINE = re.compile(
-    r'^  (\w)\[(\d+)\]\[(\d+)\] \((\w+) row, (\w+) column\) = "(.*)": (.*) ; '
-    r"e\.g\. yours (\S+), exact (\S+)(?:  \[(.*)\])?$"
+# the command line's report: a head line per differing entry (its exact
+# decision, the errata tag), then its exact formula and difference, then the
+# random-point line with the conditions and one sample
+HEAD = re.compile(
+    r'^  \w+\[\w+\]\[\w+\] = (\w)\[(\d+)\]\[(\d+)\] \((\w+) row, (\w+) column\) = "(.*)": '
+    r"[^\[]*?(?:  \[(.*)\])?$"
 )
+RANDOM = re.compile(r"^    random points: differ (.*) ; e\.g\. yours (\S+), exact (\S+)$")
 
 
 def cli_mismatches(cli, hand):
     r = cli.run("verify", "--hand", hand)
-    lines = [LINE.match(l) for l in r.stdout.splitlines()[1:]]
-    assert all(lines), r.stdout
-    return r.returncode, [m.groups() for m in lines]
+    found = []
+    for line in r.stdout.splitlines()[1:]:
+        if (h := HEAD.match(line)):
+            g = list(h.groups())
+            found.append(g[:6] + [None, None, None] + g[6:])
+        elif (m := RANDOM.match(line)):
+            assert found, r.stdout
+            found[-1][6:9] = m.groups()
+    assert found and all(f[6] is not None for f in found), r.stdout
+    return r.returncode, [tuple(f) for f in found]
 
 
 def test_chapter_hand_file_equals_the_command_line(cli, repo):
