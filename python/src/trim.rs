@@ -3,7 +3,7 @@
 
 use crate::errors::{input_error, OrRaise};
 use crate::system::{parse_outputs, LinParts, Linearization, SysData};
-use flightlin::aero::buildup::{BuildUp, ModelChecks, NonlinearAircraft};
+use flightlin::aero::buildup::{BuildUp, NonlinearAircraft};
 use flightlin::analysis::chapter::{
     decouples, max_coupling, project_lateral, project_longitudinal, ChapterScaling, LAT_ROWS,
     LON_ROWS,
@@ -12,48 +12,13 @@ use flightlin::analysis::extract::derivative_aircraft;
 use flightlin::analysis::outputs::{aircraft_model, Output, StateSpace};
 use flightlin::analysis::position::{linearize12, state12};
 use flightlin::analysis::trim::{trim, FlightCondition, TrimOptions, TrimResult};
-use flightlin::cli::flight::{describe, trim_text};
+use flightlin::cli::flight::{check_speed, describe, trim_text, NAV_ROWS};
 use flightlin::io::report::{linearize_report, NamedSystem};
 use flightlin::model::equations::{input, row, state};
-use flightlin::{Error, Result};
+use flightlin::Result;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::sync::Arc;
-
-/// The equation names of the 12-state model (those of (2.36) and the
-/// three navigation rows), as `flightlin linearize --twelve-state` names
-/// them.
-const ROWS_12: [&str; 12] = [
-    "X",
-    "Y",
-    "Z",
-    "L",
-    "M",
-    "N",
-    "kin_p",
-    "kin_q",
-    "kin_r",
-    "nav_north",
-    "nav_east",
-    "nav_down",
-];
-
-/// The condition's airspeed checked against the model, the error naming
-/// `--speed` as the command line's does.
-pub fn check_speed(ac: &NonlinearAircraft<BuildUp>, cond: &FlightCondition) -> Result<()> {
-    ac.aero.check_airspeed(cond.airspeed).map_err(|e| match e {
-        Error::OutOfRange {
-            field,
-            value,
-            reason,
-        } => Error::OutOfRange {
-            field: format!("--speed ({field})"),
-            value,
-            reason,
-        },
-        e => e,
-    })
-}
 
 /// Trim at `cond` as `flightlin trim` does (the airspeed checked first).
 pub fn trim_at(ac: &NonlinearAircraft<BuildUp>, cond: &FlightCondition) -> Result<TrimResult> {
@@ -119,7 +84,7 @@ pub fn linearize12_parts(ac: &NonlinearAircraft<BuildUp>, t: &TrimResult) -> Res
     let l = linearize12(ac, &state12(&t.state, 0.0, 0.0, t.altitude), &t.controls)?;
     let full = SysData {
         name: "full".into(),
-        ns: NamedSystem::new(&l, ROWS_12),
+        ns: NamedSystem::new(&l, NAV_ROWS),
         ss: StateSpace::from_linearization(&l),
     };
     Ok(LinParts {

@@ -292,25 +292,44 @@ impl Groups<f64> {
     /// The groups of a derivative aircraft.
     pub fn of(ac: &DerivativeAircraft) -> Self {
         let r = &ac.reference;
-        let v = r.speed;
-        let hrv = 0.5 * r.rho * v;
-        let qs = r.qbar() * ac.geometry.s;
         let v0 = r.v0();
+        Self::from_parameters(
+            &ac.mass,
+            &ac.geometry,
+            r.rho,
+            r.speed,
+            [v0[0], v0[2], r.q, r.theta, r.g],
+        )
+    }
+
+    /// The groups from the mass properties, the geometry, the density
+    /// `rho` (kg/m^3), the reference speed `vref` (m/s) and `[U0 (m/s), W0
+    /// (m/s), q0 (rad/s), theta0 (rad), g (m/s^2)]`.
+    pub fn from_parameters(
+        mass: &crate::model::rigid_body::MassProperties,
+        geometry: &crate::aero::stability_derivatives::Geometry,
+        rho: f64,
+        vref: f64,
+        [u0, w0, q0, theta0, g]: [f64; 5],
+    ) -> Self {
+        let v = vref;
+        let hrv = 0.5 * rho * v;
+        let qs = 0.5 * rho * v * v * geometry.s;
         Self {
-            m1: ac.mass.m / (hrv * ac.geometry.s),
-            c1: ac.geometry.c / (2.0 * v),
-            b1: ac.geometry.b / (2.0 * v),
-            jx1: ac.mass.jx / (qs * ac.geometry.b),
-            jy1: ac.mass.jy / (qs * ac.geometry.c),
-            jz1: ac.mass.jz / (qs * ac.geometry.b),
-            jxz1: ac.mass.jxz / (qs * ac.geometry.b),
-            jy1_lateral: ac.mass.jy / (qs * ac.geometry.b),
+            m1: mass.m / (hrv * geometry.s),
+            c1: geometry.c / (2.0 * v),
+            b1: geometry.b / (2.0 * v),
+            jx1: mass.jx / (qs * geometry.b),
+            jy1: mass.jy / (qs * geometry.c),
+            jz1: mass.jz / (qs * geometry.b),
+            jxz1: mass.jxz / (qs * geometry.b),
+            jy1_lateral: mass.jy / (qs * geometry.b),
             vref: v,
-            u0: v0[0],
-            w0: v0[2],
-            q0: r.q,
-            theta0: r.theta,
-            g: r.g,
+            u0,
+            w0,
+            q0,
+            theta0,
+            g,
         }
     }
 }

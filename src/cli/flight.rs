@@ -337,7 +337,7 @@ pub fn describe_human(c: &Option<FlightCondition>) -> String {
 /// The airspeed of a condition checked against the model
 /// ([`buildup::ModelChecks::check_airspeed`]: the build-up has no
 /// derivatives at zero airspeed), the error naming `--speed`.
-fn check_speed(ac: &NonlinearAircraft<BuildUp>, cond: &FlightCondition) -> Result<()> {
+pub fn check_speed(ac: &NonlinearAircraft<BuildUp>, cond: &FlightCondition) -> Result<()> {
     use crate::aero::buildup::ModelChecks;
     ac.aero.check_airspeed(cond.airspeed).map_err(|e| match e {
         Error::OutOfRange {
@@ -610,7 +610,7 @@ pub fn linearize12_at_trim(
 
 /// Equation names of the 12-state model: those of (2.36) and the three
 /// navigation rows `p_NED' - R^T v`.
-const NAV_ROWS: [&str; 12] = [
+pub const NAV_ROWS: [&str; 12] = [
     "X",
     "Y",
     "Z",

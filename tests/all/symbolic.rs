@@ -381,6 +381,23 @@ fn allowed_names() -> Vec<String> {
     v
 }
 
+/// A group of (2.105), (2.112) from the base symbols, written here from
+/// the chapter's definitions (with `Vref`), independently of the crate.
+fn group(name: &str, v: &dyn Fn(&str) -> Option<f64>) -> Option<f64> {
+    let (rho, vref, s) = (v("rho")?, v("Vref")?, v("S")?);
+    let qs = rho * vref * vref * s / 2.0;
+    Some(match name {
+        "m1" => 2.0 * v("m")? / (rho * vref * s),
+        "c1" => v("c")? / (2.0 * vref),
+        "b1" => v("b")? / (2.0 * vref),
+        "Jx1" => v("Jx")? / (qs * v("b")?),
+        "Jy1" => v("Jy")? / (qs * v("c")?),
+        "Jz1" => v("Jz")? / (qs * v("b")?),
+        "Jxz1" => v("Jxz")? / (qs * v("b")?),
+        _ => return None,
+    })
+}
+
 /// Evaluate a JSON formula with `exmex` (a parser independent of the
 /// crate's printer) at the symbols' values; groups from the base symbols.
 fn eval_expr(expr: &str, v: &dyn Fn(&str) -> Option<f64>) -> f64 {
@@ -395,7 +412,7 @@ fn eval_expr(expr: &str, v: &dyn Fn(&str) -> Option<f64>) -> f64 {
                 allowed.contains(n),
                 "`{n}` in `{expr}` is not an allowed name"
             );
-            v(n).or_else(|| flightlin::analysis::symbolic::print::group_value(n, v))
+            v(n).or_else(|| group(n, v))
                 .unwrap_or_else(|| panic!("no value for {n}"))
         })
         .collect();

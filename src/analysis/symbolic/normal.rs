@@ -20,9 +20,8 @@
 //! which would bring in an angle the chapter does not use.
 
 use crate::model::symbolic::{Graph, Node, NodeId};
-use num_bigint::BigInt;
 use num_rational::BigRational;
-use num_traits::{One, Signed, Zero};
+use num_traits::{One, Zero};
 use std::collections::{BTreeMap, HashMap};
 
 /// An atom of the normal form: an index into [`Atoms`].
@@ -664,14 +663,4 @@ impl Relations {
         let d = a.num.mul(&b.den).sub(&b.num.mul(&a.den));
         self.reduce(&d).is_zero()
     }
-}
-
-/// A small integer as a rational.
-pub fn int(n: i64) -> BigRational {
-    BigRational::from_integer(BigInt::from(n))
-}
-
-/// True when the rational is negative.
-pub fn negative(c: &BigRational) -> bool {
-    c.is_negative()
 }

@@ -11,12 +11,12 @@
 //! lateral row, divided by `1/2 rho Vref^2 S b`, comes out as
 //! `Jy1*c1/b1`, never as a wrong group.
 
-use super::normal::{int, Atom, AtomKind, Atoms, Monomial, Poly, RatFn, Relations};
+use super::normal::{Atom, AtomKind, Atoms, Monomial, Poly, RatFn, Relations};
 use super::state_space::{state_space, Quotient, StateSpace};
 use super::{Derivation, Form};
 use crate::model::symbolic::{Graph, Node, NodeId};
 use num_rational::BigRational;
-use num_traits::{One, Signed, Zero};
+use num_traits::{One, Signed};
 use std::collections::BTreeMap;
 
 /// The names of the chapter's groups (2.105), (2.112).
@@ -60,14 +60,15 @@ type GroupRule = (&'static str, Vec<(&'static str, u32)>, BigRational);
 fn group_rules() -> Vec<GroupRule> {
     let half = BigRational::new(1.into(), 2.into());
     let one = BigRational::one();
+    let two = BigRational::from_integer(2.into());
     vec![
         (
             "m",
             vec![("m1", 1), ("rho", 1), ("Vref", 1), ("S", 1)],
             half,
         ),
-        ("c", vec![("Vref", 1), ("c1", 1)], int(2)),
-        ("b", vec![("Vref", 1), ("b1", 1)], int(2)),
+        ("c", vec![("Vref", 1), ("c1", 1)], two.clone()),
+        ("b", vec![("Vref", 1), ("b1", 1)], two),
         (
             "Jx",
             vec![("Jx1", 1), ("rho", 1), ("Vref", 3), ("S", 1), ("b1", 1)],
@@ -196,7 +197,7 @@ impl Formulas {
         poly_value(&r.num, &vals) / poly_value(&r.den, &vals)
     }
 
-    /// Entry `(i, j)` of matrix `which` (0 `M`, 1 `K`, 2 `U`) printed.
+    /// A formula printed in `style`.
     pub fn text(&self, r: &RatFn, style: Style) -> String {
         write_ratfn(self, r, style)
     }
@@ -371,18 +372,35 @@ fn poly_value(p: &Poly, vals: &[f64]) -> f64 {
 /// A group's value from the base symbols' values (`None` when not a
 /// group, or a base symbol is missing).
 pub fn group_value(name: &str, value: &dyn Fn(&str) -> Option<f64>) -> Option<f64> {
+    use crate::aero::stability_derivatives::Geometry;
+    use crate::analysis::chapter::Groups;
+    use crate::model::rigid_body::MassProperties;
+    if !GROUP_NAMES.contains(&name) {
+        return None;
+    }
     let v = |n: &str| value(n);
-    let (rho, vref, s) = (v("rho")?, v("Vref")?, v("S")?);
-    let qs = 0.5 * rho * vref * vref * s;
+    // a struct literal: the groups are defined for any values, checked or not
+    let mass = MassProperties {
+        m: v("m")?,
+        jx: v("Jx")?,
+        jy: v("Jy")?,
+        jz: v("Jz")?,
+        jxz: v("Jxz")?,
+    };
+    let geometry = Geometry {
+        s: v("S")?,
+        b: v("b")?,
+        c: v("c")?,
+    };
+    let g = Groups::from_parameters(&mass, &geometry, v("rho")?, v("Vref")?, [0.0; 5]);
     Some(match name {
-        "m1" => v("m")? / (0.5 * rho * vref * s),
-        "c1" => v("c")? / (2.0 * vref),
-        "b1" => v("b")? / (2.0 * vref),
-        "Jx1" => v("Jx")? / (qs * v("b")?),
-        "Jy1" => v("Jy")? / (qs * v("c")?),
-        "Jz1" => v("Jz")? / (qs * v("b")?),
-        "Jxz1" => v("Jxz")? / (qs * v("b")?),
-        _ => return None,
+        "m1" => g.m1,
+        "c1" => g.c1,
+        "b1" => g.b1,
+        "Jx1" => g.jx1,
+        "Jy1" => g.jy1,
+        "Jz1" => g.jz1,
+        _ => g.jxz1,
     })
 }
 
@@ -669,18 +687,21 @@ fn join_terms(terms: &[(BigRational, String)], style: Style) -> String {
     s
 }
 
-fn write_poly(f: &Formulas, p: &Poly, style: Style) -> String {
-    let one = (Vec::new(), BigRational::one());
-    let terms = terms_over_monomial(f, p, (&one.0, &one.1));
+/// Terms `(coefficient, net exponents)` printed as a sum (`0` for none).
+fn write_sum(f: &Formulas, terms: &[(BigRational, Vec<(Atom, i64)>)], style: Style) -> String {
+    if terms.is_empty() {
+        return "0".into();
+    }
     let parts: Vec<(BigRational, String)> = terms
         .iter()
         .map(|(c, e)| (c.clone(), write_term(f, c, e, style)))
         .collect();
-    if parts.is_empty() {
-        "0".into()
-    } else {
-        join_terms(&parts, style)
-    }
+    join_terms(&parts, style)
+}
+
+fn write_poly(f: &Formulas, p: &Poly, style: Style) -> String {
+    let one = (Vec::new(), BigRational::one());
+    write_sum(f, &terms_over_monomial(f, p, (&one.0, &one.1)), style)
 }
 
 /// [`write_poly`] with a positive term first when there is one (`U0 -
@@ -692,30 +713,14 @@ fn write_poly_positive_first(f: &Formulas, p: &Poly, style: Style) -> String {
         let t = terms.remove(k);
         terms.insert(0, t);
     }
-    let parts: Vec<(BigRational, String)> = terms
-        .iter()
-        .map(|(c, e)| (c.clone(), write_term(f, c, e, style)))
-        .collect();
-    if parts.is_empty() {
-        "0".into()
-    } else {
-        join_terms(&parts, style)
-    }
+    write_sum(f, &terms, style)
 }
 
 /// A formula printed: `0`, a sum of terms over a monomial (each term's
 /// factors above and below its own fraction line), or `(N)/(D)`.
 fn write_ratfn(f: &Formulas, r: &RatFn, style: Style) -> String {
-    if r.num.is_zero() {
-        return "0".into();
-    }
     if let Some((m, c)) = r.den.as_term() {
-        let terms = terms_over_monomial(f, &r.num, (m, c));
-        let parts: Vec<(BigRational, String)> = terms
-            .iter()
-            .map(|(c, e)| (c.clone(), write_term(f, c, e, style)))
-            .collect();
-        return join_terms(&parts, style);
+        return write_sum(f, &terms_over_monomial(f, &r.num, (m, c)), style);
     }
     let n = write_poly(f, &r.num, style);
     let d = write_poly(f, &r.den, style);
@@ -723,10 +728,4 @@ fn write_ratfn(f: &Formulas, r: &RatFn, style: Style) -> String {
         Style::Plain => format!("({n})/({d})"),
         Style::Latex => format!("\\frac{{{n}}}{{{d}}}"),
     }
-}
-
-/// True when `r` is the zero formula (in the normal form, before the side
-/// relations).
-pub fn is_zero(r: &RatFn) -> bool {
-    r.num.is_zero() || r.num.terms.values().all(|c| c.is_zero())
 }

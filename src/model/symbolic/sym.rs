@@ -128,15 +128,6 @@ impl Trace {
         with_graph(self.generation, f)
     }
 
-    /// A handle on node `id` of this trace with the sample value `val`.
-    pub fn handle(&self, id: NodeId, val: f64) -> Sym {
-        Sym {
-            id,
-            val,
-            generation: self.generation,
-        }
-    }
-
     /// End the trace and keep its graph.
     pub fn finish(self) -> Graph {
         let g = CURRENT.with(|c| c.borrow_mut().take());
