@@ -335,7 +335,7 @@ pub fn describe_human(c: &Option<FlightCondition>) -> String {
 }
 
 /// The airspeed of a condition checked against the model
-/// ([`buildup::ModelChecks::check_airspeed`]: the build-up has no
+/// ([`crate::aero::buildup::ModelChecks::check_airspeed`]: the build-up has no
 /// derivatives at zero airspeed), the error naming `--speed`.
 pub fn check_speed(ac: &NonlinearAircraft<BuildUp>, cond: &FlightCondition) -> Result<()> {
     use crate::aero::buildup::ModelChecks;
