@@ -9,6 +9,8 @@
 //!   starts along each speed row (`W4_s`) and every point cold (`W4_cold_s`);
 //! * W5: largest relative difference of `A`, `B` against a second, explicit
 //!   derivation (`linearize::state_space_explicit`);
+//! * `W1_gen_ns`: W1 on the generated trainer (`flightlin codegen`, checked
+//!   in as `analysis::codegen::generated::trainer`): one straight-line call;
 //! * `residual_ns`: one `f64` evaluation of the residual, the floor;
 //! * `symbolic_ms`: the symbolic derivation of both chapter forms (all 100
 //!   entries of `M`, `K`, `U`, in the normal form and the groups).
@@ -20,7 +22,7 @@
 //! the README are measured in the `perf` profile (`Cargo.toml`: one code
 //! generation unit, fat link-time optimisation); CI runs the quick mode in
 //! the release profile its tests were built in.
-//! `--profile W1|W2|W3|W4` runs one workload in a loop for 5 s (for a
+//! `--profile W1|W1_gen|W2|W3|W4` runs one workload in a loop for 5 s (for a
 //! profiler), `--profile W2 --calls N` exactly N times (for instruction
 //! counts).
 
@@ -123,6 +125,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                         let r = linearize_rigid_fast(&rigid, black_box(&x0), black_box(&u0));
                         black_box(&r);
                     }
+                    "W1_gen" => {
+                        let g = flightlin::analysis::codegen::generated::trainer_model(t2.rho);
+                        let r = black_box(&g).linearize(black_box(&x0), black_box(&u0));
+                        black_box(&r);
+                    }
                     "W2" => {
                         let r = trim(black_box(&ac), black_box(&w2c), black_box(&opts));
                         black_box(&r);
@@ -171,6 +178,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             // through `.ok()` and `black_box` by value would time two copies
             // that a caller does not make
             let r = linearize_rigid_fast(&rigid, black_box(&x0), black_box(&u0));
+            black_box(&r);
+        },
+        n,
+        batches,
+    );
+    // W1 on the generated trainer (`analysis::codegen::generated::trainer`):
+    // M, K, U, A, B in one straight-line call
+    let gen = flightlin::analysis::codegen::generated::trainer_model(t2.rho);
+    let w1_gen_ns = median_ns(
+        || {
+            let r = black_box(&gen).linearize(black_box(&x0), black_box(&u0));
             black_box(&r);
         },
         n,
@@ -258,6 +276,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             "{}",
             serde_json::json!({
                 "W1_ns": w1_ns,
+                "W1_gen_ns": w1_gen_ns,
                 "W2_ns": w2_ns,
                 "W3_ns": w3_ns,
                 "W4_s": w4_s,
@@ -279,6 +298,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         println!(
             "W1 linearize            {w1_ns:>10.1} ns   ({:.1} x residual)",
             w1_ns / residual_ns
+        );
+        println!(
+            "W1 generated trainer    {w1_gen_ns:>10.1} ns   ({:.2} x generic W1)",
+            w1_gen_ns / w1_ns
         );
         println!("W2 level trim           {w2_ns:>10.1} ns   ({} iterations; alpha {:.15e}, de {:.15e}, dT {:.15e})",
             t2.iterations, t2.alpha, t2.controls[1], t2.controls[0]);

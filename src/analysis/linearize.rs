@@ -18,7 +18,11 @@ use num_dual::{Derivative, DualSVec64};
 pub use crate::model::scalar::{constant, jacobian_of, seed, values};
 
 /// A model written as an implicit residual `F(x', x, u)` with `NX` states
-/// and `NU` inputs: one required method, generic over the scalar.
+/// and `NU` inputs: one required method, generic over the scalar, and its
+/// Jacobians (2.42), by dual numbers over the residual unless the model
+/// has them otherwise (a generated model,
+/// [`crate::analysis::codegen::generated::GeneratedModel`], computes them
+/// in straight-line code).
 pub trait ImplicitSystem<const NX: usize, const NU: usize> {
     /// The residual `F(x', x, u)`; zero along a solution.
     fn residual<D: Scalar>(
@@ -27,6 +31,25 @@ pub trait ImplicitSystem<const NX: usize, const NU: usize> {
         x: &SVector<D, NX>,
         u: &SVector<D, NU>,
     ) -> SVector<D, NX>;
+
+    /// `M = dF/dx'`, `K = dF/dx`, `U = -dF/du` at `(x0', x0, u0)`: by
+    /// default one dual-number pass of [`ImplicitSystem::residual`] per
+    /// argument.
+    fn jacobians(
+        &self,
+        xdot0: &SVector<f64, NX>,
+        x0: &SVector<f64, NX>,
+        u0: &SVector<f64, NU>,
+    ) -> (
+        SMatrix<f64, NX, NX>,
+        SMatrix<f64, NX, NX>,
+        SMatrix<f64, NX, NU>,
+    ) {
+        let fm = self.residual(&seed(xdot0), &constant(x0), &constant(u0));
+        let fk = self.residual(&constant(xdot0), &seed(x0), &constant(u0));
+        let fu = self.residual(&constant(xdot0), &constant(x0), &seed(u0));
+        (jacobian_of(&fm), jacobian_of(&fk), -jacobian_of(&fu))
+    }
 }
 
 impl<A: AeroModel> ImplicitSystem<N_STATES, 4> for RigidAircraft<A> {
@@ -41,7 +64,8 @@ impl<A: AeroModel> ImplicitSystem<N_STATES, 4> for RigidAircraft<A> {
 }
 
 /// The three Jacobians of an implicit model at `(x0', x0, u0)`: `M = dF/dx'`,
-/// `K = dF/dx`, `U = -dF/du` (the minus sign so that `M dx' + K dx = U du`).
+/// `K = dF/dx`, `U = -dF/du` (the minus sign so that `M dx' + K dx = U du`),
+/// as [`ImplicitSystem::jacobians`] computes them.
 pub fn jacobians<S: ImplicitSystem<NX, NU>, const NX: usize, const NU: usize>(
     sys: &S,
     xdot0: &SVector<f64, NX>,
@@ -52,10 +76,7 @@ pub fn jacobians<S: ImplicitSystem<NX, NU>, const NX: usize, const NU: usize>(
     SMatrix<f64, NX, NX>,
     SMatrix<f64, NX, NU>,
 ) {
-    let fm = sys.residual(&seed(xdot0), &constant(x0), &constant(u0));
-    let fk = sys.residual(&constant(xdot0), &seed(x0), &constant(u0));
-    let fu = sys.residual(&constant(xdot0), &constant(x0), &seed(u0));
-    (jacobian_of(&fm), jacobian_of(&fk), -jacobian_of(&fu))
+    sys.jacobians(xdot0, x0, u0)
 }
 
 /// The state-space form `A = -M^-1 K`, `B = M^-1 U` of `M x' + K x = U u`.

@@ -9,12 +9,14 @@
 //! [`modes`]), handling qualities ([`handling`]), eigenvalue sensitivities
 //! ([`sensitivity`]), transfer functions ([`transfer`]), time responses
 //! ([`response`]) and the extraction of stability derivatives from a
-//! nonlinear model at a trim ([`extract`], (2.87)-(2.89)).
+//! nonlinear model at a trim ([`extract`], (2.87)-(2.89)), and the model
+//! traced for one aircraft and printed as C or Rust ([`codegen`]).
 //!
 //! May use: [`crate::model`] and [`crate::aero`] (and [`crate::error`],
 //! [`crate::text`]); never [`crate::io`] or [`crate::cli`].
 
 pub mod chapter;
+pub mod codegen;
 pub mod eigen;
 pub mod extract;
 pub mod handling;

@@ -36,6 +36,7 @@ use crate::io::aircraft_file::{
 use crate::io::report::linearize_report;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
+pub mod codegen;
 pub mod flight;
 pub mod modes;
 pub mod tools;
@@ -110,6 +111,11 @@ pub enum Command {
     /// 9-state model at a general reference, derived from the residual by
     /// the symbolic scalar; `--errata` the chapter's errata as formulas.
     Symbolic(SymbolicArgs),
+    /// Generate C99 or Rust source for one aircraft: its residual, exact
+    /// Jacobians M, K, U, A, B and domain check as straight-line code,
+    /// traced from the generic model (deterministic: the same file gives
+    /// the same bytes).
+    Codegen(codegen::CodegenArgs),
 }
 
 /// The form of `flightlin symbolic`.
@@ -381,6 +387,7 @@ impl Command {
                     errata: a.errata,
                 })
             }
+            Command::Codegen(a) => codegen::codegen_cmd(a),
             Command::Derivatives(a) => {
                 refuse_twelve_state(
                     &a.flight,

@@ -17,6 +17,7 @@ mod cli;
 mod cli_flight;
 mod cli_modes;
 mod cli_tools;
+mod codegen;
 mod decoupling;
 mod edge_cases;
 mod examples_run;

@@ -2,11 +2,30 @@
 //! ([`ModelChecks`]), the build-up's air data ([`check_air_data`],
 //! [`MIN_AIRSPEED`]) and the limits of the controls ([`ControlLimits`]).
 
+use super::tables::{OutOfRangePolicy, Table};
+use super::terms::Variable;
 use super::BuildUp;
 use crate::error::{Error, Result};
 use crate::model::aerodynamics::{AirData, N_CONTROLS};
 use crate::model::equations::InputVector;
+use crate::model::symbolic::Sym;
 use nalgebra::Vector3;
+
+/// One bound of a model's domain in traced form, as a model reports it
+/// ([`ModelChecks::traced_domain`]): inside when `lower <= quantity <=
+/// upper`.
+#[derive(Debug, Clone)]
+pub struct TracedBound {
+    /// What is bounded and why, e.g. `airspeed V_a (m/s) within [0.001,
+    /// 1e150]`.
+    pub description: String,
+    /// The quantity, traced from the air data.
+    pub quantity: Sym,
+    /// Lowest value inside.
+    pub lower: f64,
+    /// Highest value inside.
+    pub upper: f64,
+}
 
 /// Checks of a model's domain at a (trimmed) point, and the list of its
 /// one-sided derivatives there. Both have default bodies (no checks, no
@@ -34,6 +53,15 @@ pub trait ModelChecks {
         let _ = airspeed;
         Ok(())
     }
+
+    /// The bounds of [`ModelChecks::check_domain`] as traced quantities of
+    /// the air data (symbolic, [`crate::model::symbolic::Sym`]), for
+    /// generated code (`analysis::codegen`): the point is inside when every
+    /// `lower <= quantity <= upper`. None by default.
+    fn traced_domain(&self, air: &AirData<Sym>) -> Vec<TracedBound> {
+        let _ = air;
+        Vec::new()
+    }
 }
 
 impl<T: ModelChecks> ModelChecks for &T {
@@ -45,6 +73,9 @@ impl<T: ModelChecks> ModelChecks for &T {
     }
     fn check_airspeed(&self, airspeed: f64) -> Result<()> {
         (**self).check_airspeed(airspeed)
+    }
+    fn traced_domain(&self, air: &AirData<Sym>) -> Vec<TracedBound> {
+        (**self).traced_domain(air)
     }
 }
 
@@ -152,6 +183,59 @@ impl ModelChecks for BuildUp {
             t.check(&st.values)?;
         }
         Ok(())
+    }
+
+    /// The airspeed within [[`MIN_AIRSPEED`], [`MAX_AIRSPEED`]], `U^2 + W^2`
+    /// positive (alpha defined), and the arguments of every table with the
+    /// `error` policy within its breakpoints, as [`check_domain`] checks.
+    ///
+    /// [`check_domain`]: ModelChecks::check_domain
+    fn traced_domain(&self, air: &AirData<Sym>) -> Vec<TracedBound> {
+        let (u, w) = (air.v[0], air.v[2]);
+        let mut out = vec![
+            TracedBound {
+                description: format!(
+                    "airspeed V_a = sqrt(U^2 + V^2 + W^2) outside [{MIN_AIRSPEED}, {}] m/s",
+                    crate::text::compact(MAX_AIRSPEED)
+                ),
+                quantity: air.airspeed(),
+                lower: MIN_AIRSPEED,
+                upper: MAX_AIRSPEED,
+            },
+            TracedBound {
+                description: "U = W = 0: alpha = atan2(W, U) undefined (pure sideslip)".into(),
+                quantity: u * u + w * w,
+                lower: f64::MIN_POSITIVE,
+                upper: f64::INFINITY,
+            },
+        ];
+        if !self.has_tables() {
+            return out;
+        }
+        let st = self.state(air);
+        for t in self.all_tables() {
+            if t.policy() != OutOfRangePolicy::Error {
+                continue;
+            }
+            let axes: Vec<(Variable, &[f64])> = match t {
+                Table::One(t) => vec![(t.arg, &t.x[..])],
+                Table::Two(t) => vec![(t.args[0], &t.x[..]), (t.args[1], &t.y[..])],
+            };
+            for (v, bp) in axes {
+                let (lo, hi) = (bp[0], bp[bp.len() - 1]);
+                out.push(TracedBound {
+                    description: format!(
+                        "{} outside the breakpoints [{lo}, {hi}] of table `{}` (policy: error)",
+                        v.name(),
+                        t.name()
+                    ),
+                    quantity: st.values[v.index()],
+                    lower: lo,
+                    upper: hi,
+                });
+            }
+        }
+        out
     }
 
     fn one_sided(&self, air: &AirData<f64>) -> Vec<String> {

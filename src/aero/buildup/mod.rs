@@ -142,7 +142,9 @@ mod terms;
 mod thrust;
 
 pub use aircraft::NonlinearAircraft;
-pub use checks::{check_air_data, ControlLimits, ModelChecks, MAX_AIRSPEED, MIN_AIRSPEED};
+pub use checks::{
+    check_air_data, ControlLimits, ModelChecks, TracedBound, MAX_AIRSPEED, MIN_AIRSPEED,
+};
 pub use tables::{OutOfRangePolicy, Table, Table1, Table2};
 pub use terms::{Coefficient, Drag, Term, Variable, MAX_POWER, N_VARIABLES};
 pub use thrust::Thrust;

@@ -7,7 +7,7 @@ use super::FileFormat;
 use crate::aero::stability_derivatives::{
     DerivativeAircraft, DerivativeTable, N_ARGUMENTS, N_COEFFICIENTS,
 };
-use crate::error::{Error, Result};
+use crate::error::Result;
 use std::path::Path;
 
 /// A float in TOML syntax that reads back to the same `f64` (Rust's `Debug`
@@ -128,25 +128,7 @@ pub fn save(ac: &DerivativeAircraft, path: impl AsRef<Path>) -> Result<()> {
         Ok(FileFormat::Json) => to_json_string(ac),
         _ => to_toml_string(ac),
     };
-    // a temporary file beside the target, renamed over it: a failed or
-    // interrupted write leaves the old file (or none), never half a file
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
-    let written = std::fs::write(&tmp, text).and_then(|_| std::fs::rename(&tmp, path));
-    written.map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        Error::File {
-            path: path.display().to_string(),
-            reason: format!("cannot write the file: {e}"),
-        }
-    })
+    crate::io::write_atomically(path, text.as_bytes())
 }
 
 #[cfg(test)]

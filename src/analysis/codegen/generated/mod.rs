@@ -1,0 +1,232 @@
+//! Generated models checked into the crate, and the type through which the
+//! crate runs on one ([`GeneratedModel`]).
+//!
+//! [`trainer`] is `flightlin codegen aircraft/trainer.toml --lang rust
+//! --name trainer`, the benchmark's aircraft; a test regenerates it and
+//! compares the bytes (a build script cannot run the crate's own tracer).
+//! A model of your own: generate its module with [`crate::analysis::codegen::emit`]
+//! (or the command), include it in your crate, and wrap its functions with
+//! [`GeneratedFunctions::of_module`]-style literals as [`trainer_model`] does.
+
+#[rustfmt::skip]
+pub mod trainer;
+
+use crate::analysis::linearize::{
+    diagnose_mass_matrix, reference_xdot, ImplicitSystem, Linearization,
+};
+use crate::error::{Error, Result};
+use crate::model::equations::{input, state, N_STATES};
+use crate::model::scalar::{lift, Scalar};
+use nalgebra::{SMatrix, SVector};
+
+/// `NAME::residual`: `F(x', x, u; rho)` into the last argument; 0 or 1 (not
+/// finite).
+pub type ResidualFn = fn(&[f64; 9], &[f64; 9], &[f64; 4], f64, &mut [f64; 9]) -> i32;
+/// `NAME::jacobians`: `M`, `K`, `U` (row-major) at `(x', x, u; rho)`.
+pub type JacobiansFn =
+    fn(&[f64; 9], &[f64; 9], &[f64; 4], f64, &mut [f64; 81], &mut [f64; 81], &mut [f64; 36]) -> i32;
+/// `NAME::state_space`: `M`, `K`, `U`, `A`, `B` (row-major).
+pub type StateSpaceFn = fn(
+    &[f64; 9],
+    &[f64; 9],
+    &[f64; 4],
+    f64,
+    &mut [f64; 81],
+    &mut [f64; 81],
+    &mut [f64; 36],
+    &mut [f64; 81],
+    &mut [f64; 36],
+) -> i32;
+/// `NAME::domain`: 0 inside the model's domain, else the code of the bound
+/// violated (listed in the module's header).
+pub type DomainFn = fn(&[f64; 9], &[f64; 4], f64) -> i32;
+
+/// The four functions of a generated Rust module.
+#[derive(Debug, Clone, Copy)]
+pub struct GeneratedFunctions {
+    /// `residual`.
+    pub residual: ResidualFn,
+    /// `jacobians`.
+    pub jacobians: JacobiansFn,
+    /// `state_space`.
+    pub state_space: StateSpaceFn,
+    /// `domain`.
+    pub domain: DomainFn,
+}
+
+/// A generated model at air density `rho` (kg/m^3): the 9-state rigid
+/// aircraft (2.36a-i) as an [`ImplicitSystem`] evaluated by generated
+/// straight-line code instead of the generic model.
+#[derive(Debug, Clone, Copy)]
+pub struct GeneratedModel {
+    /// The generated functions.
+    pub functions: GeneratedFunctions,
+    /// Air density (kg/m^3).
+    pub rho: f64,
+}
+
+/// The checked-in generated `trainer` ([`trainer`]).
+pub fn trainer_functions() -> GeneratedFunctions {
+    GeneratedFunctions {
+        residual: trainer::residual,
+        jacobians: trainer::jacobians,
+        state_space: trainer::state_space,
+        domain: trainer::domain,
+    }
+}
+
+/// The generated `trainer` at density `rho` (kg/m^3).
+pub fn trainer_model(rho: f64) -> GeneratedModel {
+    GeneratedModel {
+        functions: trainer_functions(),
+        rho,
+    }
+}
+
+fn arr<const N: usize, D: Scalar>(v: &SVector<D, N>) -> [f64; N] {
+    std::array::from_fn(|i| v[i].re())
+}
+
+impl GeneratedModel {
+    /// `F` at `(x', x, u)` (f64).
+    pub fn residual_f64(&self, xdot: &[f64; 9], x: &[f64; 9], u: &[f64; 4]) -> ([f64; 9], bool) {
+        let mut f = [0.0; 9];
+        let bad = (self.functions.residual)(xdot, x, u, self.rho, &mut f);
+        (f, bad == 0)
+    }
+
+    /// `M`, `K`, `U` at `(x', x, u)` as matrices, `None` when an entry is
+    /// not finite.
+    #[allow(clippy::type_complexity)]
+    pub fn jacobians_f64(
+        &self,
+        xdot: &[f64; 9],
+        x: &[f64; 9],
+        u: &[f64; 4],
+    ) -> (
+        SMatrix<f64, 9, 9>,
+        SMatrix<f64, 9, 9>,
+        SMatrix<f64, 9, 4>,
+        bool,
+    ) {
+        let (mut m, mut k, mut uu) = ([0.0; 81], [0.0; 81], [0.0; 36]);
+        let bad = (self.functions.jacobians)(xdot, x, u, self.rho, &mut m, &mut k, &mut uu);
+        (
+            SMatrix::from_row_slice(&m),
+            SMatrix::from_row_slice(&k),
+            SMatrix::from_row_slice(&uu),
+            bad == 0,
+        )
+    }
+
+    /// The linearization at `(x0, u0)` with the reference derivative of
+    /// [`reference_xdot`] (as [`crate::analysis::linearize::linearize_aircraft`]):
+    /// `M`, `K`, `U`, `A`, `B` (2.42), (2.103) in one generated call.
+    ///
+    /// [`Error::EulerSingularity`] at `cos(theta0) = 0`, [`Error::OutOfRange`]
+    /// outside the model's domain (naming its code), [`Error::SingularMass`]
+    /// when `M` is singular.
+    pub fn linearize(
+        &self,
+        x0: &SVector<f64, N_STATES>,
+        u0: &SVector<f64, 4>,
+    ) -> Result<Linearization<N_STATES, 4>> {
+        let xd0 = reference_xdot(x0)?;
+        let (xd, x, u) = (arr(&xd0), arr(x0), arr(u0));
+        let (mut m, mut k, mut uu, mut a, mut b) =
+            ([0.0; 81], [0.0; 81], [0.0; 36], [0.0; 81], [0.0; 36]);
+        let bad = (self.functions.state_space)(
+            &xd, &x, &u, self.rho, &mut m, &mut k, &mut uu, &mut a, &mut b,
+        );
+        let lin = Linearization {
+            states: state::NAMES,
+            inputs: input::NAMES,
+            m: SMatrix::from_row_slice(&m),
+            k: SMatrix::from_row_slice(&k),
+            u: SMatrix::from_row_slice(&uu),
+            a: SMatrix::from_row_slice(&a),
+            b: SMatrix::from_row_slice(&b),
+        };
+        if bad != 0 {
+            return Err(self.explain(&x, &u, &lin));
+        }
+        Ok(lin)
+    }
+
+    #[cold]
+    fn explain(&self, x: &[f64; 9], u: &[f64; 4], lin: &Linearization<9, 4>) -> Error {
+        let code = (self.functions.domain)(x, u, self.rho);
+        if code != 0 {
+            return Error::OutOfRange {
+                field: "state".into(),
+                value: code as f64,
+                reason: format!(
+                    "outside the generated model's domain (code {code}, listed in its module's header)"
+                ),
+            };
+        }
+        let finite = |s: &[f64]| s.iter().all(|v| v.is_finite());
+        if finite(lin.m.as_slice()) && finite(lin.k.as_slice()) && finite(lin.u.as_slice()) {
+            let condition = diagnose_mass_matrix(&lin.m)
+                .unwrap_or_else(|| "M is singular (A, B not finite)".into());
+            return Error::SingularMass {
+                condition,
+                cond: f64::INFINITY,
+            };
+        }
+        Error::OutOfRange {
+            field: "M, K, U".into(),
+            value: f64::NAN,
+            reason: "the generated model gave a non-finite entry".into(),
+        }
+    }
+}
+
+/// The generated model as an implicit system: the value from the generated
+/// residual, and for a dual-number argument the first-order expansion `F0 +
+/// M dx' + K dx - U du` with the generated Jacobians (exact first
+/// derivatives; a second-order scalar gets zero second derivatives, so
+/// only first-order duals, as the trim, linearization and sweep use, are
+/// meaningful).
+impl ImplicitSystem<N_STATES, 4> for GeneratedModel {
+    fn residual<D: Scalar>(
+        &self,
+        xdot: &SVector<D, N_STATES>,
+        x: &SVector<D, N_STATES>,
+        u: &SVector<D, 4>,
+    ) -> SVector<D, N_STATES> {
+        let (xd0, x0, u0) = (arr(xdot), arr(x), arr(u));
+        let (f0, _) = self.residual_f64(&xd0, &x0, &u0);
+        if std::any::TypeId::of::<D>() == std::any::TypeId::of::<f64>() {
+            return SVector::from_fn(|i, _| lift(f0[i]));
+        }
+        let (m, k, uu, _) = self.jacobians_f64(&xd0, &x0, &u0);
+        let dxd: [D; 9] = std::array::from_fn(|j| xdot[j] - lift::<D>(xd0[j]));
+        let dx: [D; 9] = std::array::from_fn(|j| x[j] - lift::<D>(x0[j]));
+        let du: [D; 4] = std::array::from_fn(|j| u[j] - lift::<D>(u0[j]));
+        SVector::from_fn(|i, _| {
+            let mut s: D = lift(f0[i]);
+            for j in 0..9 {
+                s += dxd[j] * m[(i, j)] + dx[j] * k[(i, j)];
+            }
+            for j in 0..4 {
+                s -= du[j] * uu[(i, j)];
+            }
+            s
+        })
+    }
+
+    fn jacobians(
+        &self,
+        xdot0: &SVector<f64, N_STATES>,
+        x0: &SVector<f64, N_STATES>,
+        u0: &SVector<f64, 4>,
+    ) -> (
+        SMatrix<f64, N_STATES, N_STATES>,
+        SMatrix<f64, N_STATES, N_STATES>,
+        SMatrix<f64, N_STATES, 4>,
+    ) {
+        let (m, k, u, _) = self.jacobians_f64(&arr(xdot0), &arr(x0), &arr(u0));
+        (m, k, u)
+    }
+}

@@ -1,0 +1,512 @@
+//! Generated code: the generic model traced for one aircraft and printed as
+//! straight-line C99 or Rust.
+//!
+//! The residual `F(x', x, u; rho)` of (2.36a-i) is run once on the symbolic
+//! scalar ([`crate::model::symbolic::Sym`]) with the aircraft's numbers as
+//! exact constants ([`trace::trace_aircraft`]). The graph is simplified as
+//! it is built (constants folded exactly, zero terms dropped, equal
+//! subexpressions shared); its Jacobians `M = dF/dx'`, `K = dF/dx`, `U =
+//! -dF/du` (2.42) come from the chain rule on the graph, and `A = -M^-1 K`,
+//! `B = M^-1 U` (2.103) from block elimination on the graph
+//! ([`blocks`]). Table segments, out-of-range policies and the layers of an
+//! atmosphere are selections in the graph, so the generated functions are
+//! right over the model's whole domain, not only at the trace's sample.
+//! [`emit`] prints the topologically sorted instruction list
+//! ([`program::Printer`]) as one self-contained file. Nothing of the
+//! physics is written a second time: the generated source is the generic
+//! residual, evaluated for this aircraft.
+//!
+//! The functions of a generated file (`NAME` from `--name`):
+//!
+//! ```c
+//! int NAME_residual(const double xdot[9], const double x[9], const double u[4], double rho, double F[9]);
+//! int NAME_jacobians(const double xdot[9], const double x[9], const double u[4], double rho,
+//!                    double M[81], double K[81], double U[36]);
+//! int NAME_state_space(const double xdot[9], const double x[9], const double u[4], double rho,
+//!                      double M[81], double K[81], double U[36], double A[81], double B[36]);
+//! int NAME_domain(const double x[9], const double u[4], double rho);
+//! ```
+//!
+//! (in Rust `NAME::residual(&xdot, &x, &u, rho, &mut f)` and so on, over
+//! `[f64; N]`). States `x = (U, V, W, p, q, r, phi, theta, psi)` in m/s,
+//! rad/s, rad (body axes at G), inputs `u = (dT, de, da, dr)`, `rho` in
+//! kg/m^3, matrices row-major. The first three return 0, or 1 when an
+//! output is not finite; `NAME_domain` returns 0 inside the model's domain
+//! or the code of the first bound violated, listed at the top of the file.
+
+pub mod blocks;
+pub mod generated;
+pub mod program;
+pub mod trace;
+
+pub use program::Lang;
+pub use trace::{trace_aircraft, Argument, TracedModel};
+
+use crate::error::{Error, Result};
+use crate::model::equations::{input, row, state};
+use crate::model::symbolic::{Node, NodeId};
+use program::{literal, Printer};
+use std::fmt::Write;
+
+/// Where a generated file came from, for its header comment.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Provenance {
+    /// The aircraft's name.
+    pub aircraft: String,
+    /// The aircraft file as the user named it (or a description).
+    pub file: String,
+    /// The SHA-256 of the file's bytes, in hex.
+    pub sha256: String,
+    /// The command that produced the file.
+    pub command: String,
+}
+
+/// The SHA-256 of `bytes` in lower-case hex.
+pub fn sha256_hex(bytes: &[u8]) -> String {
+    use sha2::Digest;
+    let d = sha2::Sha256::digest(bytes);
+    d.iter().fold(String::with_capacity(64), |mut s, b| {
+        let _ = write!(s, "{b:02x}");
+        s
+    })
+}
+
+/// Whether `name` is a C identifier (and not a C99 keyword) that also
+/// serves as a Rust module name: ASCII letters, digits and `_`, not
+/// starting with a digit.
+pub fn check_name(name: &str) -> Result<()> {
+    const KEYWORDS: [&str; 37] = [
+        "auto",
+        "break",
+        "case",
+        "char",
+        "const",
+        "continue",
+        "default",
+        "do",
+        "double",
+        "else",
+        "enum",
+        "extern",
+        "float",
+        "for",
+        "goto",
+        "if",
+        "inline",
+        "int",
+        "long",
+        "register",
+        "restrict",
+        "return",
+        "short",
+        "signed",
+        "sizeof",
+        "static",
+        "struct",
+        "switch",
+        "typedef",
+        "union",
+        "unsigned",
+        "void",
+        "volatile",
+        "while",
+        "_Bool",
+        "_Complex",
+        "_Imaginary",
+    ];
+    const RUST_KEYWORDS: [&str; 14] = [
+        "as", "fn", "impl", "let", "loop", "match", "mod", "move", "mut", "pub", "ref", "self",
+        "crate", "super",
+    ];
+    let ok_chars = name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
+    let first_ok = name
+        .chars()
+        .next()
+        .is_some_and(|c| c.is_ascii_alphabetic() || c == '_');
+    let reason = if name.is_empty() {
+        Some("must not be empty".to_string())
+    } else if !ok_chars || !first_ok {
+        Some(format!(
+            "`{name}` is not a C identifier: use ASCII letters, digits and `_`, not starting with a digit"
+        ))
+    } else if KEYWORDS.contains(&name) || RUST_KEYWORDS.contains(&name) {
+        Some(format!("`{name}` is a C or Rust keyword"))
+    } else {
+        None
+    };
+    match reason {
+        Some(reason) => Err(Error::InvalidParameter {
+            field: "--name".into(),
+            reason,
+        }),
+        None => Ok(()),
+    }
+}
+
+/// Symbols (as argument kinds) a node depends on.
+fn depends_on_xdot(m: &TracedModel, root: NodeId) -> bool {
+    let mut stack = vec![root];
+    let mut seen = std::collections::HashSet::new();
+    while let Some(n) = stack.pop() {
+        if !seen.insert(n) {
+            continue;
+        }
+        if let Node::Symbol(k) = m.graph.node(n) {
+            if matches!(m.arguments[*k as usize], Argument::Xdot(_)) {
+                return true;
+            }
+        }
+        stack.extend(m.graph.children(n).iter().flatten().copied());
+    }
+    false
+}
+
+/// The domain codes of a traced model: `(code, description)`.
+pub fn domain_codes(m: &TracedModel) -> Vec<(i32, String)> {
+    let mut v = vec![
+        (1, "an argument (x, u or rho) is not finite".to_string()),
+        (2, "rho is not positive".to_string()),
+    ];
+    let mut code = 3;
+    for b in &m.domain {
+        v.push((code, b.description.clone()));
+        code += 1;
+    }
+    for a in &m.assumptions {
+        v.push((
+            code,
+            format!("the generic code assumed {} (it branched on it)", a.text),
+        ));
+        code += 1;
+    }
+    v
+}
+
+fn header(out: &mut String, lang: Lang, name: &str, m: &TracedModel, p: &Provenance, temps: usize) {
+    let lines = header_lines(lang, name, m, p, temps);
+    match lang {
+        Lang::C => {
+            out.push_str("/*\n");
+            for l in lines {
+                if l.is_empty() {
+                    out.push_str(" *\n");
+                } else {
+                    let _ = writeln!(out, " * {l}");
+                }
+            }
+            out.push_str(" */\n");
+        }
+        Lang::Rust => {
+            for l in lines {
+                if l.is_empty() {
+                    out.push_str("//!\n");
+                } else {
+                    let _ = writeln!(out, "//! {l}");
+                }
+            }
+        }
+    }
+}
+
+fn header_lines(
+    lang: Lang,
+    name: &str,
+    m: &TracedModel,
+    p: &Provenance,
+    temps: usize,
+) -> Vec<String> {
+    let fname = |f: &str| match lang {
+        Lang::C => format!("{name}_{f}"),
+        Lang::Rust => format!("{name}::{f}"),
+    };
+    let mut l = vec![
+        format!(
+            "Generated by flightlin {} with `{}`. Do not edit: regenerate.",
+            env!("CARGO_PKG_VERSION"),
+            p.command
+        ),
+        format!("Aircraft `{}` from {} (SHA-256 {}).", p.aircraft, p.file, p.sha256),
+        String::new(),
+        "The rigid-aircraft residual F(x', x, u; rho) of (2.36a-i), traced from flightlin's".into(),
+        "generic model with this aircraft's numbers as constants, and its exact derivatives:".into(),
+        format!(
+            "  {}: F (9 rows: {})",
+            fname("residual"),
+            row::NAMES.join(", ")
+        ),
+        format!(
+            "  {}: M = dF/dx' (9x9), K = dF/dx (9x9), U = -dF/du (9x4), so M dx' + K dx = U du",
+            fname("jacobians")
+        ),
+        format!(
+            "  {}: M, K, U and A = -M^-1 K (9x9), B = M^-1 U (9x4)",
+            fname("state_space")
+        ),
+        format!("  {}: 0 inside the model's domain, else a code below", fname("domain")),
+        format!(
+            "x = ({}) in m/s, rad/s, rad (body axes at the centre of gravity), xdot its derivative,",
+            state::NAMES.join(", ")
+        ),
+        format!(
+            "u = ({}) (throttle 0..1, deflections in rad), rho the air density (kg/m^3).",
+            input::NAMES.join(", ")
+        ),
+        "Force rows in N, moment rows in N m, kinematic rows in rad/s. Matrices row-major:".into(),
+        "M[9*i + j] = dF_i/dxdot_j. The first three return 0, or 1 if an output is not finite".into(),
+        "(M singular makes A, B non-finite). Tables extrapolate or clamp per their policy.".into(),
+        format!(
+            "M is solved by blocks of states {} ({} temporaries in {}).",
+            m.blocks
+                .iter()
+                .map(|b| format!(
+                    "({})",
+                    b.iter().map(|i| state::NAMES[*i]).collect::<Vec<_>>().join(", ")
+                ))
+                .collect::<Vec<_>>()
+                .join(", "),
+            temps,
+            fname("state_space")
+        ),
+        String::new(),
+        format!("{} codes:", fname("domain")),
+        "  0  inside".into(),
+    ];
+    for (c, d) in domain_codes(m) {
+        l.push(format!("  {c}  {d}"));
+    }
+    l
+}
+
+fn c_array(name: &str, n: usize) -> String {
+    format!("double {name}[{n}]")
+}
+
+/// One function: its name, output arrays (name, roots), as source.
+struct Func<'a> {
+    name: &'static str,
+    doc: &'static str,
+    outputs: Vec<(&'static str, &'static str, &'a [NodeId])>,
+}
+
+fn function(out: &mut String, lang: Lang, name: &str, m: &TracedModel, f: &Func) -> usize {
+    let pr = Printer::new(&m.graph, &m.arguments, lang);
+    let roots: Vec<NodeId> = f.outputs.iter().flat_map(|o| o.2.iter().copied()).collect();
+    let prog = pr.program(&roots);
+    match lang {
+        Lang::C => {
+            let outs: Vec<String> = f.outputs.iter().map(|o| c_array(o.0, o.2.len())).collect();
+            let _ = writeln!(out, "\n/* {} */", f.doc);
+            let _ = writeln!(
+                out,
+                "int {name}_{}(const double xdot[9], const double x[9], const double u[4], double rho,\n    {})\n{{",
+                f.name,
+                outs.join(", ")
+            );
+            out.push_str("    (void)xdot; (void)x; (void)u; (void)rho;\n");
+        }
+        Lang::Rust => {
+            let outs: Vec<String> = f
+                .outputs
+                .iter()
+                .map(|o| format!("{}: &mut [f64; {}]", o.1, o.2.len()))
+                .collect();
+            let _ = writeln!(out, "\n/// {}", f.doc);
+            out.push_str("#[rustfmt::skip]\n#[allow(clippy::too_many_arguments)]\n");
+            let _ = writeln!(
+                out,
+                "pub fn {}(xdot: &[f64; 9], x: &[f64; 9], u: &[f64; 4], rho: f64, {}) -> i32 {{",
+                f.name,
+                outs.join(", ")
+            );
+            out.push_str("    let _ = (xdot, x, u, rho);\n");
+        }
+    }
+    for l in &prog.lines {
+        let _ = writeln!(out, "    {l}");
+    }
+    for (cn, rn, r) in &f.outputs {
+        let arr = match lang {
+            Lang::C => cn,
+            Lang::Rust => rn,
+        };
+        for (i, id) in r.iter().enumerate() {
+            let _ = writeln!(out, "    {arr}[{i}] = {};", pr.bare(*id));
+        }
+    }
+    match lang {
+        Lang::C => {
+            out.push_str("    int bad = 0;\n");
+            for (cn, _, r) in &f.outputs {
+                let _ = writeln!(
+                    out,
+                    "    for (int i = 0; i < {}; ++i) bad |= !isfinite({cn}[i]);",
+                    r.len()
+                );
+            }
+            out.push_str("    return bad;\n}\n");
+        }
+        Lang::Rust => {
+            let chain: Vec<String> = f
+                .outputs
+                .iter()
+                .map(|o| format!("{}.iter()", o.1))
+                .collect();
+            let mut it = chain[0].clone();
+            for c in &chain[1..] {
+                it = format!("{it}.chain({c})");
+            }
+            let _ = writeln!(
+                out,
+                "    i32::from({it}.fold(false, |bad, v| bad | !v.is_finite()))\n}}"
+            );
+        }
+    }
+    prog.temporaries
+}
+
+fn domain_function(out: &mut String, lang: Lang, name: &str, m: &TracedModel) {
+    let pr = Printer::new(&m.graph, &m.arguments, lang);
+    let mut roots: Vec<NodeId> = m.domain.iter().map(|b| b.quantity).collect();
+    for a in &m.assumptions {
+        roots.push(a.lhs);
+        roots.push(a.rhs);
+    }
+    let prog = pr.program(&roots);
+    let doc = "The domain of the model at (x, u, rho): 0 inside, else the code of the first bound violated (listed at the top).";
+    match lang {
+        Lang::C => {
+            let _ = writeln!(out, "\n/* {doc} */");
+            let _ = writeln!(
+                out,
+                "int {name}_domain(const double x[9], const double u[4], double rho)\n{{"
+            );
+            out.push_str("    for (int i = 0; i < 9; ++i) if (!isfinite(x[i])) return 1;\n");
+            out.push_str("    for (int i = 0; i < 4; ++i) if (!isfinite(u[i])) return 1;\n");
+            out.push_str("    if (!isfinite(rho)) return 1;\n");
+            out.push_str("    if (!(rho > 0.0)) return 2;\n");
+        }
+        Lang::Rust => {
+            let _ = writeln!(out, "\n/// {doc}");
+            out.push_str("#[rustfmt::skip]\n");
+            out.push_str("pub fn domain(x: &[f64; 9], u: &[f64; 4], rho: f64) -> i32 {\n");
+            out.push_str("    if !x.iter().chain(u.iter()).all(|v| v.is_finite()) || !rho.is_finite() { return 1; }\n");
+            out.push_str("    if !(rho > 0.0) { return 2; }\n");
+        }
+    }
+    for l in &prog.lines {
+        let _ = writeln!(out, "    {l}");
+    }
+    let mut code = 3;
+    for b in &m.domain {
+        let q = pr.operand(b.quantity);
+        let (lo, hi) = (literal(b.lower), literal(b.upper));
+        let mut conds = Vec::new();
+        match (b.lower > f64::NEG_INFINITY, b.upper < f64::INFINITY, lang) {
+            (true, true, Lang::Rust) => conds.push(format!("({lo}..={hi}).contains(&{q})")),
+            (true, true, Lang::C) => conds.push(format!("{q} >= {lo} && {q} <= {hi}")),
+            (true, false, _) => conds.push(format!("{q} >= {lo}")),
+            (false, true, _) => conds.push(format!("{q} <= {hi}")),
+            (false, false, Lang::C) => conds.push(format!("!isnan({q})")),
+            (false, false, Lang::Rust) => conds.push(format!("!f64::is_nan({q})")),
+        }
+        let c = conds.join(" && ");
+        match lang {
+            Lang::C => {
+                let _ = writeln!(out, "    if (!({c})) return {code};");
+            }
+            Lang::Rust => {
+                let _ = writeln!(out, "    if !({c}) {{ return {code}; }}");
+            }
+        }
+        code += 1;
+    }
+    for a in &m.assumptions {
+        let c = format!(
+            "{} {} {}",
+            pr.operand(a.lhs),
+            a.op.symbol(),
+            pr.operand(a.rhs)
+        );
+        match lang {
+            Lang::C => {
+                let _ = writeln!(out, "    if (!({c})) return {code};");
+            }
+            Lang::Rust => {
+                let _ = writeln!(out, "    if !({c}) {{ return {code}; }}");
+            }
+        }
+        code += 1;
+    }
+    match lang {
+        Lang::C => out.push_str("    return 0;\n}\n"),
+        Lang::Rust => out.push_str("    0\n}\n"),
+    }
+}
+
+/// The generated source of the traced model `m` in `lang`, its functions
+/// prefixed (C) or its module (Rust) named `name` (a C identifier,
+/// [`check_name`]). Deterministic: the same model and provenance give the
+/// same bytes.
+///
+/// [`Error::InvalidParameter`] for a bad `name`, or a domain bound of the
+/// model that depends on `x'` (which `NAME_domain(x, u, rho)` cannot see).
+pub fn emit(m: &TracedModel, lang: Lang, name: &str, p: &Provenance) -> Result<String> {
+    check_name(name)?;
+    if let Some(b) = m.domain.iter().find(|b| depends_on_xdot(m, b.quantity)) {
+        return Err(Error::InvalidParameter {
+            field: "codegen".into(),
+            reason: format!(
+                "the domain bound \"{}\" depends on the state derivative (alpha-dot), which \
+                 {name}_domain(x, u, rho) does not take; give that table the `clamp` policy",
+                b.description
+            ),
+        });
+    }
+    let funcs = [
+        Func {
+            name: "residual",
+            doc: "The residual F(x', x, u; rho) of (2.36a-i), 9 rows.",
+            outputs: vec![("F", "f_out", &m.residual[..])],
+        },
+        Func {
+            name: "jacobians",
+            doc: "M = dF/dx', K = dF/dx, U = -dF/du (2.42), row-major.",
+            outputs: vec![
+                ("M", "m_out", &m.m[..]),
+                ("K", "k_out", &m.k[..]),
+                ("U", "u_out", &m.u[..]),
+            ],
+        },
+        Func {
+            name: "state_space",
+            doc: "M, K, U and A = -M^-1 K, B = M^-1 U (2.103), row-major.",
+            outputs: vec![
+                ("M", "m_out", &m.m[..]),
+                ("K", "k_out", &m.k[..]),
+                ("U", "u_out", &m.u[..]),
+                ("A", "a_out", &m.a[..]),
+                ("B", "b_out", &m.b[..]),
+            ],
+        },
+    ];
+    let mut body = String::new();
+    let mut temps = 0;
+    for f in &funcs {
+        temps = function(&mut body, lang, name, m, f);
+    }
+    domain_function(&mut body, lang, name, m);
+    let mut out = String::new();
+    header(&mut out, lang, name, m, p, temps);
+    match lang {
+        Lang::C => out.push_str("\n#include <math.h>\n"),
+        Lang::Rust => out.push_str(
+            "\n#![forbid(unsafe_code)]\n\
+             // Generated straight-line code: long functions of temporaries, exact literals.\n\
+             #![allow(clippy::approx_constant, clippy::excessive_precision, clippy::too_many_lines)]\n\
+             #![allow(clippy::neg_multiply, clippy::nonminimal_bool, clippy::neg_cmp_op_on_partial_ord)]\n\
+             #![allow(clippy::too_many_arguments, clippy::unreadable_literal)]\n",
+        ),
+    }
+    out.push_str(&body);
+    Ok(out)
+}

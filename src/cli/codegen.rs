@@ -1,0 +1,109 @@
+//! `flightlin codegen`: an aircraft file traced and printed as C99 or Rust
+//! ([`crate::analysis::codegen`]).
+
+use crate::analysis::codegen::{check_name, emit, trace_aircraft, Lang, Provenance};
+use crate::error::{Error, Result};
+use clap::{Args, ValueEnum};
+use std::path::{Path, PathBuf};
+
+/// The language of `flightlin codegen`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum LangArg {
+    /// One self-contained C99 file (`<math.h>` only).
+    C,
+    /// One Rust module (`core`/`std` only, `#![forbid(unsafe_code)]`).
+    Rust,
+}
+
+/// Arguments of `flightlin codegen`.
+#[derive(Debug, Args)]
+pub struct CodegenArgs {
+    /// Aircraft file: build-up (e.g. aircraft/trainer.toml) or derivative
+    /// (.toml or .json; its reference density is built into its model, so
+    /// the generated `rho` argument has no effect there).
+    pub file: PathBuf,
+    /// Output language.
+    #[arg(long, value_enum, default_value_t = LangArg::C)]
+    pub lang: LangArg,
+    /// Prefix of the C functions (`NAME_residual`, ...) or name of the Rust
+    /// module: a C identifier. Default: the aircraft's name made one.
+    #[arg(long)]
+    pub name: Option<String>,
+    /// Write the source here (atomically) and print the path; standard
+    /// output when omitted.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+/// `name` made a C identifier: letters, digits and `_` kept (ASCII, lower
+/// case), everything else `_`, a leading digit prefixed by `_`.
+pub fn identifier_of(name: &str) -> String {
+    let mut s: String = name
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() {
+                c.to_ascii_lowercase()
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    if s.is_empty() || s.starts_with(|c: char| c.is_ascii_digit()) {
+        s.insert(0, '_');
+    }
+    if check_name(&s).is_err() {
+        s.push('_');
+    }
+    s
+}
+
+/// The generated source for the aircraft file `file` in `lang`, named
+/// `name` (default from the aircraft), as `flightlin codegen` prints it.
+pub fn generate(file: &Path, lang: LangArg, name: Option<&str>) -> Result<String> {
+    if let Some(n) = name {
+        check_name(n)?;
+    }
+    let bytes = std::fs::read(file).map_err(|e| Error::File {
+        path: file.display().to_string(),
+        reason: format!("cannot read the file: {e}"),
+    })?;
+    let (aircraft, traced) = if super::flight::is_nonlinear_file(file) {
+        let ac = super::flight::load_nonlinear(file)?;
+        (ac.name.clone(), trace_aircraft(&ac.mass, ac.g, &ac.aero)?)
+    } else {
+        let ac = crate::io::aircraft_file::load(file)?;
+        let rigid = ac.rigid_aircraft();
+        (
+            ac.name.clone(),
+            trace_aircraft(&rigid.mass, rigid.g, &rigid.aero)?,
+        )
+    };
+    let name = match name {
+        Some(n) => n.to_string(),
+        None => identifier_of(&aircraft),
+    };
+    let (lang, lang_name) = match lang {
+        LangArg::C => (Lang::C, "c"),
+        LangArg::Rust => (Lang::Rust, "rust"),
+    };
+    let shown = file.display().to_string();
+    let p = Provenance {
+        aircraft,
+        file: shown.clone(),
+        sha256: crate::analysis::codegen::sha256_hex(&bytes),
+        command: format!("flightlin codegen {shown} --lang {lang_name} --name {name}"),
+    };
+    emit(&traced, lang, &name, &p)
+}
+
+/// Run `flightlin codegen`.
+pub fn codegen_cmd(a: &CodegenArgs) -> Result<String> {
+    let src = generate(&a.file, a.lang, a.name.as_deref())?;
+    match &a.out {
+        None => Ok(src),
+        Some(p) => {
+            crate::io::write_atomically(p, src.as_bytes())?;
+            Ok(format!("{}\n", p.display()))
+        }
+    }
+}

@@ -1,0 +1,406 @@
+//! Generated code (`flightlin codegen`, `analysis::codegen`): the generated
+//! Rust (the checked-in trainer) and the generated C (compiled here with
+//! the system C compiler) against the crate's dual-number `F`, `M`, `K`,
+//! `U` at random points, `A`, `B` against the generic linearization, the
+//! domain codes at points outside each bound, byte-identical regeneration,
+//! and the command's bad inputs.
+
+use flightlin::analysis::codegen::generated::{trainer_model, GeneratedModel};
+use flightlin::analysis::linearize::{jacobians, linearize_aircraft, ImplicitSystem};
+use flightlin::analysis::trim::{trim, FlightCondition, TrimOptions};
+use flightlin::buildup::{load, BuildUp, NonlinearAircraft};
+use flightlin::cli::codegen::{generate, LangArg};
+use flightlin::model::equations::residual;
+use nalgebra::{SMatrix, SVector};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+const TRAINER: &str = "aircraft/trainer.toml";
+
+/// Deterministic uniform numbers in [0, 1) (a 64-bit LCG, top 53 bits).
+struct Lcg(u64);
+impl Lcg {
+    fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn range(&mut self, a: f64, b: f64) -> f64 {
+        a + (b - a) * self.next()
+    }
+}
+
+/// A point `(x', x, u, rho)`: sideslip, rates and bank spread widely.
+type Point = ([f64; 9], [f64; 9], [f64; 4], f64);
+
+fn random_point(r: &mut Lcg, alpha_range: (f64, f64)) -> Point {
+    let va = r.range(25.0, 95.0);
+    let alpha = r.range(alpha_range.0, alpha_range.1);
+    let beta = r.range(-0.3, 0.3);
+    let x = [
+        va * alpha.cos() * beta.cos(),
+        va * beta.sin(),
+        va * alpha.sin() * beta.cos(),
+        r.range(-1.5, 1.5),
+        r.range(-1.0, 1.0),
+        r.range(-1.0, 1.0),
+        r.range(-1.5, 1.5),
+        r.range(-1.2, 1.2),
+        r.range(-3.0, 3.0),
+    ];
+    let xd: [f64; 9] = std::array::from_fn(|_| r.range(-5.0, 5.0));
+    let u = [
+        r.range(0.0, 1.0),
+        r.range(-0.4, 0.4),
+        r.range(-0.4, 0.4),
+        r.range(-0.4, 0.4),
+    ];
+    (xd, x, u, r.range(0.4, 1.3))
+}
+
+/// The crate's `F`, `M`, `K`, `U` by the generic model and dual numbers.
+fn reference(
+    ac: &NonlinearAircraft<BuildUp>,
+    p: &Point,
+) -> (
+    SVector<f64, 9>,
+    SMatrix<f64, 9, 9>,
+    SMatrix<f64, 9, 9>,
+    SMatrix<f64, 9, 4>,
+) {
+    let rigid = ac.at_density(p.3);
+    let (xd, x, u) = (
+        SVector::from(p.0),
+        SVector::from(p.1),
+        SVector::<f64, 4>::from(p.2),
+    );
+    let f = residual(&rigid, &xd, &x, &u);
+    let (m, k, uu) = jacobians(&rigid, &xd, &x, &u);
+    (f, m, k, uu)
+}
+
+/// Largest difference relative to the largest entry of `b`.
+fn rel(a: &[f64], b: &[f64]) -> f64 {
+    let big = b.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(1e-300);
+    a.iter()
+        .zip(b)
+        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs() / big))
+}
+
+fn row_major<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> Vec<f64> {
+    (0..R * C).map(|q| m[(q / C, q % C)]).collect()
+}
+
+#[test]
+fn the_checked_in_trainer_equals_the_dual_numbers_at_1000_points() {
+    let ac = load(TRAINER).unwrap();
+    let mut r = Lcg(17);
+    let mut worst = [0.0f64; 4];
+    for _ in 0..1000 {
+        let p = random_point(&mut r, (-0.3, 0.5));
+        let (f, m, k, u) = reference(&ac, &p);
+        let g = trainer_model(p.3);
+        let (gf, ok) = g.residual_f64(&p.0, &p.1, &p.2);
+        assert!(ok);
+        let (gm, gk, gu, ok) = g.jacobians_f64(&p.0, &p.1, &p.2);
+        assert!(ok);
+        let e = [
+            rel(&gf, f.as_slice()),
+            rel(gm.as_slice(), m.as_slice()),
+            rel(gk.as_slice(), k.as_slice()),
+            rel(gu.as_slice(), u.as_slice()),
+        ];
+        for i in 0..4 {
+            worst[i] = worst[i].max(e[i]);
+        }
+    }
+    assert!(worst.iter().all(|e| *e <= 1e-13), "F, M, K, U: {worst:?}");
+}
+
+#[test]
+fn generated_a_and_b_equal_the_generic_linearization_at_the_bench_trims() {
+    let ac = load(TRAINER).unwrap();
+    let level = FlightCondition::level(60.0, 1000.0);
+    let turn = FlightCondition::turn_rate(60.0, 1000.0, 0.1);
+    for cond in [level, turn] {
+        let t = trim(&ac, &cond, &TrimOptions::default()).unwrap();
+        let rho = t.rho;
+        let generic = linearize_aircraft(&ac.at_density(rho), &t.state, &t.controls).unwrap();
+        let gen = trainer_model(rho).linearize(&t.state, &t.controls).unwrap();
+        for (name, a, b) in [
+            ("M", row_major(&gen.m), row_major(&generic.m)),
+            ("K", row_major(&gen.k), row_major(&generic.k)),
+            ("U", row_major(&gen.u), row_major(&generic.u)),
+            ("A", row_major(&gen.a), row_major(&generic.a)),
+            ("B", row_major(&gen.b), row_major(&generic.b)),
+        ] {
+            let e = rel(&a, &b);
+            assert!(e <= 1e-13, "{name}: {e:e} at {cond:?}");
+        }
+    }
+}
+
+#[test]
+fn the_generated_model_as_an_implicit_system_has_the_generic_jacobians() {
+    // the trait's default Jacobians (dual numbers through the first-order
+    // expansion) equal the generated ones, and both the generic model's
+    let ac = load(TRAINER).unwrap();
+    let mut r = Lcg(5);
+    for _ in 0..50 {
+        let p = random_point(&mut r, (-0.2, 0.3));
+        let g: GeneratedModel = trainer_model(p.3);
+        let (xd, x, u) = (
+            SVector::from(p.0),
+            SVector::from(p.1),
+            SVector::<f64, 4>::from(p.2),
+        );
+        let fm = g.residual(
+            &flightlin::analysis::linearize::seed(&xd),
+            &flightlin::analysis::linearize::constant(&x),
+            &flightlin::analysis::linearize::constant(&u),
+        );
+        let m_dual = flightlin::analysis::linearize::jacobian_of(&fm);
+        let (m, _, _) = jacobians(&g, &xd, &x, &u);
+        let (_, mref, _, _) = reference(&ac, &p);
+        assert!(rel(m_dual.as_slice(), mref.as_slice()) <= 1e-13);
+        assert!(rel(m.as_slice(), mref.as_slice()) <= 1e-13);
+    }
+}
+
+#[test]
+fn regenerating_the_trainer_gives_the_same_bytes() {
+    let src = generate(Path::new(TRAINER), LangArg::Rust, Some("trainer")).unwrap();
+    let checked_in = std::fs::read_to_string("src/analysis/codegen/generated/trainer.rs").unwrap();
+    assert!(
+        src == checked_in,
+        "src/analysis/codegen/generated/trainer.rs is stale: regenerate it with \
+         `flightlin codegen aircraft/trainer.toml --lang rust --name trainer`"
+    );
+    // and twice in a row the same C
+    let c1 = generate(Path::new(TRAINER), LangArg::C, Some("trainer")).unwrap();
+    let c2 = generate(Path::new(TRAINER), LangArg::C, Some("trainer")).unwrap();
+    assert_eq!(c1, c2);
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("flightlin-codegen-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+const HARNESS: &str = r#"
+#include <stdio.h>
+int NAME_residual(const double xdot[9], const double x[9], const double u[4], double rho, double F[9]);
+int NAME_jacobians(const double xdot[9], const double x[9], const double u[4], double rho,
+                   double M[81], double K[81], double U[36]);
+int NAME_state_space(const double xdot[9], const double x[9], const double u[4], double rho,
+                     double M[81], double K[81], double U[36], double A[81], double B[36]);
+int NAME_domain(const double x[9], const double u[4], double rho);
+int main(void)
+{
+    double xd[9], x[9], u[4], rho, F[9], M[81], K[81], U[36], A[81], B[36];
+    for (;;) {
+        int i;
+        for (i = 0; i < 9; ++i) if (scanf("%lf", &xd[i]) != 1) return 0;
+        for (i = 0; i < 9; ++i) if (scanf("%lf", &x[i]) != 1) return 1;
+        for (i = 0; i < 4; ++i) if (scanf("%lf", &u[i]) != 1) return 1;
+        if (scanf("%lf", &rho) != 1) return 1;
+        int s1 = NAME_residual(xd, x, u, rho, F);
+        int s2 = NAME_jacobians(xd, x, u, rho, M, K, U);
+        int s3 = NAME_state_space(xd, x, u, rho, M, K, U, A, B);
+        printf("%d %d %d %d", s1, s2, s3, NAME_domain(x, u, rho));
+        for (i = 0; i < 9; ++i) printf(" %.17g", F[i]);
+        for (i = 0; i < 81; ++i) printf(" %.17g", M[i]);
+        for (i = 0; i < 81; ++i) printf(" %.17g", K[i]);
+        for (i = 0; i < 36; ++i) printf(" %.17g", U[i]);
+        printf("\n");
+    }
+}
+"#;
+
+/// The C compiler: `$CC` or `cc`.
+fn cc() -> String {
+    std::env::var("CC").unwrap_or_else(|_| "cc".into())
+}
+
+/// Generate C for `file`, compile it with the strict flags of the issue and
+/// the harness, run it on `points`; one line of numbers per point.
+fn run_c(file: &str, name: &str, points: &[Point]) -> Vec<Vec<f64>> {
+    let dir = scratch(name);
+    let src = generate(Path::new(file), LangArg::C, Some(name)).unwrap();
+    std::fs::write(dir.join("gen.c"), &src).unwrap();
+    std::fs::write(dir.join("harness.c"), HARNESS.replace("NAME", name)).unwrap();
+    let obj = Command::new(cc())
+        .args([
+            "-std=c99",
+            "-Wall",
+            "-Wextra",
+            "-Werror",
+            "-pedantic",
+            "-O2",
+            "-c",
+        ])
+        .arg(dir.join("gen.c"))
+        .arg("-o")
+        .arg(dir.join("gen.o"))
+        .output()
+        .expect("a C compiler (cc or $CC) is needed for this test");
+    assert!(
+        obj.status.success(),
+        "the generated C does not compile cleanly:\n{}",
+        String::from_utf8_lossy(&obj.stderr)
+    );
+    let exe = dir.join("harness");
+    let link = Command::new(cc())
+        .args(["-std=c99", "-O2"])
+        .arg(dir.join("harness.c"))
+        .arg(dir.join("gen.o"))
+        .arg("-o")
+        .arg(&exe)
+        .arg("-lm")
+        .output()
+        .unwrap();
+    assert!(
+        link.status.success(),
+        "{}",
+        String::from_utf8_lossy(&link.stderr)
+    );
+    let mut input = String::new();
+    for p in points {
+        for v in p.0.iter().chain(p.1.iter()).chain(p.2.iter()) {
+            input.push_str(&format!("{v:e} "));
+        }
+        input.push_str(&format!("{:e}\n", p.3));
+    }
+    // the points from a file: writing them to a pipe while the harness
+    // fills its output pipe would deadlock
+    let points_file = dir.join("points.txt");
+    std::fs::write(&points_file, input).unwrap();
+    let out = Command::new(&exe)
+        .stdin(std::fs::File::open(&points_file).unwrap())
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let _ = std::fs::remove_dir_all(&dir);
+    String::from_utf8(out.stdout)
+        .unwrap()
+        .lines()
+        .map(|l| l.split_whitespace().map(|t| t.parse().unwrap()).collect())
+        .collect()
+}
+
+/// The C of `file` at the `points` equals the crate's `F`, `M`, `K`, `U`.
+fn c_equals_the_crate(file: &str, name: &str, points: &[Point]) {
+    let ac = load(file).unwrap();
+    let rows = run_c(file, name, points);
+    assert_eq!(rows.len(), points.len());
+    let mut worst = [0.0f64; 4];
+    for (p, row) in points.iter().zip(&rows) {
+        assert_eq!(&row[..3], &[0.0, 0.0, 0.0], "status at {p:?}");
+        let (f, m, k, u) = reference(&ac, p);
+        let e = [
+            rel(&row[4..13], f.as_slice()),
+            rel(&row[13..94], &row_major(&m)),
+            rel(&row[94..175], &row_major(&k)),
+            rel(&row[175..211], &row_major(&u)),
+        ];
+        for i in 0..4 {
+            worst[i] = worst[i].max(e[i]);
+        }
+    }
+    assert!(
+        worst.iter().all(|e| *e <= 1e-13),
+        "{file}: F, M, K, U {worst:?}"
+    );
+}
+
+#[test]
+fn generated_c_for_the_trainer_equals_the_crate_at_1000_points() {
+    let mut r = Lcg(99);
+    let points: Vec<Point> = (0..1000)
+        .map(|_| random_point(&mut r, (-0.3, 0.5)))
+        .collect();
+    c_equals_the_crate(TRAINER, "trainer", &points);
+}
+
+#[test]
+fn domain_codes_of_the_generated_trainer() {
+    use flightlin::analysis::codegen::generated::trainer;
+    let x = [60.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.02, 0.0];
+    let u = [0.5, 0.0, 0.0, 0.0];
+    assert_eq!(trainer::domain(&x, &u, 1.1), 0);
+    let mut nan = x;
+    nan[4] = f64::NAN;
+    assert_eq!(trainer::domain(&nan, &u, 1.1), 1);
+    assert_eq!(trainer::domain(&x, &[f64::INFINITY, 0.0, 0.0, 0.0], 1.1), 1);
+    assert_eq!(trainer::domain(&x, &u, 0.0), 2);
+    assert_eq!(trainer::domain(&x, &u, -1.0), 2);
+    let slow = [1e-4, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+    assert_eq!(trainer::domain(&slow, &u, 1.1), 3);
+    let fast = [1e151, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+    assert_eq!(trainer::domain(&fast, &u, 1.1), 3);
+    let sideways = [0.0, 30.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+    assert_eq!(trainer::domain(&sideways, &u, 1.1), 4);
+    // and the header lists exactly these codes
+    let src = std::fs::read_to_string("src/analysis/codegen/generated/trainer.rs").unwrap();
+    for code in [
+        "//!   0  inside",
+        "//!   1  ",
+        "//!   2  ",
+        "//!   3  airspeed",
+        "//!   4  U = W = 0",
+    ] {
+        assert!(src.contains(code), "{code}");
+    }
+}
+
+fn flightlin(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_flightlin"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn codegen_bad_inputs() {
+    for bad in ["1abc", "a-b", "", "int", "x y"] {
+        let o = flightlin(&["codegen", TRAINER, "--name", bad]);
+        assert_eq!(o.status.code(), Some(2), "--name {bad:?}");
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert!(e.contains("--name"), "{e}");
+    }
+    let o = flightlin(&["codegen", TRAINER, "--lang", "fortran"]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        e.contains("c") && e.contains("rust") && e.contains("fortran"),
+        "{e}"
+    );
+    // an unreadable aircraft: the same error as linearize
+    let missing = "no/such/aircraft.toml";
+    let a = flightlin(&["codegen", missing]);
+    let b = flightlin(&["linearize", missing]);
+    assert_eq!(a.status.code(), b.status.code());
+    assert_eq!(a.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&a.stderr).contains(missing));
+    // --out writes the file (and only a whole one), printing its path
+    let dir = scratch("out");
+    let out = dir.join("trainer.c");
+    let o = flightlin(&[
+        "codegen",
+        TRAINER,
+        "--name",
+        "trainer",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success());
+    let written = std::fs::read_to_string(&out).unwrap();
+    assert_eq!(
+        written,
+        generate(Path::new(TRAINER), LangArg::C, Some("trainer")).unwrap()
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
