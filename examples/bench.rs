@@ -11,6 +11,9 @@
 //!   derivation (`linearize::state_space_explicit`);
 //! * `W1_gen_ns`: W1 on the generated trainer (`flightlin codegen`, checked
 //!   in as `analysis::codegen::generated::trainer`): one straight-line call;
+//!   `W2_gen_ns`, `W3_gen_ns`, `W4_gen_s` (warm chains): the same trims and
+//!   sweep with the build-up's actions from the generated code
+//!   (`generated::trainer_aircraft`);
 //! * `residual_ns`: one `f64` evaluation of the residual, the floor;
 //! * `symbolic_ms`: the symbolic derivation of both chapter forms (all 100
 //!   entries of `M`, `K`, `U`, in the normal form and the groups).
@@ -218,6 +221,26 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         batches,
     );
 
+    // W2, W3 on the generated trainer: the same trims with the build-up's
+    // actions from generated code (`generated::GeneratedAero`)
+    let gac = flightlin::analysis::codegen::generated::trainer_aircraft(&ac);
+    let w2_gen_ns = median_ns(
+        || {
+            let r = trim(black_box(&gac), black_box(&w2c), black_box(&opts));
+            black_box(&r);
+        },
+        n / 4,
+        batches,
+    );
+    let w3_gen_ns = median_ns(
+        || {
+            let r = trim(black_box(&gac), black_box(&w3c), black_box(&opts));
+            black_box(&r);
+        },
+        n / 8,
+        batches,
+    );
+
     // W5: A, B against the explicit derivation
     let lin = linearize_rigid_fast(&rigid, &x0, &u0)?;
     let (ar, br) = state_space_explicit(&rigid, &x0, &u0)?;
@@ -252,6 +275,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     let (w4_s, w4_trimmed) = run(true)?;
     let (w4_cold_s, w4_cold_trimmed) = run(false)?;
+    let w4_gen_s = {
+        let mut best = f64::INFINITY;
+        for _ in 0..reps {
+            let s = Instant::now();
+            sweep(&gac, &speeds, &alts, true, 4 * threads, |rows| {
+                black_box(rows);
+                Ok(())
+            })?;
+            best = best.min(s.elapsed().as_secs_f64());
+        }
+        best
+    };
     let points = (grid * grid) as f64;
     // the symbolic derivation of both chapter forms (all 100 entries of M,
     // K, U, in the normal form and the groups): median of single runs
@@ -278,8 +313,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 "W1_ns": w1_ns,
                 "W1_gen_ns": w1_gen_ns,
                 "W2_ns": w2_ns,
+                "W2_gen_ns": w2_gen_ns,
                 "W3_ns": w3_ns,
+                "W3_gen_ns": w3_gen_ns,
                 "W4_s": w4_s,
+                "W4_gen_s": w4_gen_s,
                 "W4_cold_s": w4_cold_s,
                 "W4_points_per_s": points / w4_s,
                 "W4_trimmed": w4_trimmed,
@@ -309,6 +347,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             "W3 turn trim            {w3_ns:>10.1} ns   ({} iterations)",
             t3.iterations
         );
+        println!("W2 generated trainer    {w2_gen_ns:>10.1} ns");
+        println!("W3 generated trainer    {w3_gen_ns:>10.1} ns");
+        println!("W4 generated trainer    {w4_gen_s:>10.4} s");
         println!("W4 sweep {grid}x{grid} warm     {w4_s:>10.4} s    ({:.0} points/s, {w4_trimmed} trimmed, {threads} threads)", points / w4_s);
         println!("W4 sweep {grid}x{grid} cold     {w4_cold_s:>10.4} s    ({:.0} points/s, {w4_cold_trimmed} trimmed)", points / w4_cold_s);
         println!("W5 max rel err A, B     {w5:>10.2e}");

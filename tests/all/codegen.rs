@@ -404,3 +404,93 @@ fn codegen_bad_inputs() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn trims_on_the_generated_trainer_equal_the_generic_ones() {
+    use flightlin::analysis::codegen::generated::trainer_aircraft;
+    let ac = load(TRAINER).unwrap();
+    let gac = trainer_aircraft(&ac);
+    for cond in [
+        FlightCondition::level(60.0, 1000.0),
+        FlightCondition::turn_rate(60.0, 1000.0, 0.1),
+        FlightCondition::climb(45.0, 2500.0, 0.05),
+        FlightCondition::sideslip(55.0, 500.0, 0.05),
+        FlightCondition::pull_up(70.0, 1000.0, 1.5),
+    ] {
+        let a = trim(&ac, &cond, &TrimOptions::default()).unwrap();
+        let b = trim(&gac, &cond, &TrimOptions::default()).unwrap();
+        let d = (a.state - b.state)
+            .abs()
+            .max()
+            .max((a.controls - b.controls).abs().max());
+        assert!(d <= 1e-12, "{cond:?}: {d:e}");
+        // and the generated linearization at it equals the generic one
+        let la = a.linearize(&ac).unwrap();
+        let lb = b.linearize(&gac).unwrap();
+        assert!(rel(lb.a.as_slice(), la.a.as_slice()) <= 1e-12, "{cond:?}");
+        assert!(rel(lb.b.as_slice(), la.b.as_slice()) <= 1e-12, "{cond:?}");
+    }
+}
+
+#[test]
+fn a_sweep_on_the_generated_trainer_equals_the_generic_sweep() {
+    use flightlin::analysis::codegen::generated::trainer_aircraft;
+    use flightlin::analysis::sweep::{sweep, Range, SweepPoint};
+    let ac = load(TRAINER).unwrap();
+    let gac = trainer_aircraft(&ac);
+    let speeds = Range {
+        start: 35.0,
+        stop: 90.0,
+        count: 12,
+    };
+    let alts = Range {
+        start: 0.0,
+        stop: 4000.0,
+        count: 9,
+    };
+    let collect = |gen: bool| {
+        let mut rows: Vec<SweepPoint> = Vec::new();
+        let sink = |r: &[SweepPoint]| {
+            rows.extend_from_slice(r);
+            Ok(())
+        };
+        let n = if gen {
+            sweep(&gac, &speeds, &alts, true, 8, sink).unwrap()
+        } else {
+            sweep(&ac, &speeds, &alts, true, 8, sink).unwrap()
+        };
+        (n, rows)
+    };
+    let (na, a) = collect(false);
+    let (nb, b) = collect(true);
+    assert_eq!(na, nb);
+    assert_eq!(na, 12 * 9);
+    for (p, q) in a.iter().zip(&b) {
+        let (r, s) = (p.result.as_ref().unwrap(), q.result.as_ref().unwrap());
+        for (x, y) in [
+            (r.alpha, s.alpha),
+            (r.theta, s.theta),
+            (r.dt, s.dt),
+            (r.de, s.de),
+        ] {
+            assert!(
+                (x - y).abs() <= 1e-12,
+                "V {} h {}: {x} against {y}",
+                p.speed,
+                p.altitude
+            );
+        }
+        for (e, f) in r
+            .longitudinal
+            .iter()
+            .chain(&r.lateral)
+            .zip(s.longitudinal.iter().chain(&s.lateral))
+        {
+            let scale = e.0.hypot(e.1).max(1.0);
+            assert!(
+                (e.0 - f.0).abs().max((e.1 - f.1).abs()) <= 1e-9 * scale,
+                "{e:?} {f:?}"
+            );
+        }
+    }
+}

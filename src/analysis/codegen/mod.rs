@@ -24,6 +24,10 @@
 //!                    double M[81], double K[81], double U[36]);
 //! int NAME_state_space(const double xdot[9], const double x[9], const double u[4], double rho,
 //!                      double M[81], double K[81], double U[36], double A[81], double B[36]);
+//! int NAME_actions(const double xdot[9], const double x[9], const double u[4], double rho,
+//!                  double FM[6]);
+//! int NAME_actions_jacobian(const double xdot[9], const double x[9], const double u[4], double rho,
+//!                           double FM[6], double J[84]);
 //! int NAME_domain(const double x[9], const double u[4], double rho);
 //! ```
 //!
@@ -242,6 +246,12 @@ fn header_lines(
             "  {}: M, K, U and A = -M^-1 K (9x9), B = M^-1 U (9x4)",
             fname("state_space")
         ),
+        format!(
+            "  {}, {}: the aerodynamic and propulsive actions (X, Y, Z, L, M, N) alone, and",
+            fname("actions"),
+            fname("actions_jacobian")
+        ),
+        "    their Jacobian (6x14, columns U, V, W, p, q, r, U', V', W', dT, de, da, dr, rho)".into(),
         format!("  {}: 0 inside the model's domain, else a code below", fname("domain")),
         format!(
             "x = ({}) in m/s, rad/s, rad (body axes at the centre of gravity), xdot its derivative,",
@@ -488,11 +498,27 @@ pub fn emit(m: &TracedModel, lang: Lang, name: &str, p: &Provenance) -> Result<S
                 ("B", "b_out", &m.b[..]),
             ],
         },
+        Func {
+            name: "actions",
+            doc: "The aerodynamic and propulsive actions alone: force (X, Y, Z) in N and moment (L, M, N) in N m, body axes at G (2.35).",
+            outputs: vec![("FM", "fm_out", &m.actions[..])],
+        },
+        Func {
+            name: "actions_jacobian",
+            doc: "The actions and their Jacobian, row-major 6 x 14, columns (U, V, W, p, q, r, U', V', W', dT, de, da, dr, rho).",
+            outputs: vec![
+                ("FM", "fm_out", &m.actions[..]),
+                ("J", "j_out", &m.actions_jacobian[..]),
+            ],
+        },
     ];
     let mut body = String::new();
     let mut temps = 0;
     for f in &funcs {
-        temps = function(&mut body, lang, name, m, f);
+        let t = function(&mut body, lang, name, m, f);
+        if f.name == "state_space" {
+            temps = t;
+        }
     }
     domain_function(&mut body, lang, name, m);
     let mut out = String::new();

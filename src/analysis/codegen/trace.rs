@@ -82,6 +82,11 @@ pub struct TracedModel {
     pub a: Vec<NodeId>,
     /// `B = M^-1 U`, row-major 9 x 4.
     pub b: Vec<NodeId>,
+    /// The aerodynamic and propulsive actions `(X, Y, Z, L, M, N)` (N, N m,
+    /// body axes at G, (2.35)) of the model alone.
+    pub actions: Vec<NodeId>,
+    /// Their Jacobian, row-major 6 x 14, columns [`ACTION_ARGUMENTS`].
+    pub actions_jacobian: Vec<NodeId>,
     /// The diagonal blocks of `M` by which `A`, `B` were solved (state
     /// indices), in the order solved.
     pub blocks: Vec<Vec<usize>>,
@@ -90,6 +95,13 @@ pub struct TracedModel {
     /// Conditions the generic code assumed while traced.
     pub assumptions: Vec<Assumption>,
 }
+
+/// The columns of the actions' Jacobian: what the aerodynamic model sees
+/// (`AirData`): `v = (U, V, W)`, `omega = (p, q, r)`, `v' = (U', V', W')`,
+/// the inputs and the density.
+pub const ACTION_ARGUMENTS: [&str; 14] = [
+    "U", "V", "W", "p", "q", "r", "U_dot", "V_dot", "W_dot", "dT", "de", "da", "dr", "rho",
+];
 
 /// The sample point of the trace: a plausible flight state (only the
 /// recorded assumptions depend on it; the formulas do not, as every branch
@@ -152,6 +164,19 @@ pub fn trace_aircraft<A: AeroModel + ModelChecks>(
         Ambient::density(rho),
     );
     let bounds = aero.traced_domain(&air);
+    let act = aero.actions(&air);
+    let actions: Vec<NodeId> = act
+        .force
+        .iter()
+        .chain(act.moment.iter())
+        .map(|s| s.id())
+        .collect();
+    let action_vars: Vec<NodeId> = (0..6)
+        .map(|i| x[i].id())
+        .chain((0..3).map(|i| xd[i].id()))
+        .chain(u.iter().map(|s| s.id()))
+        .chain(std::iter::once(rho.id()))
+        .collect();
     let residual: Vec<NodeId> = f.iter().map(|s| s.id()).collect();
     let vars: Vec<NodeId> = xd
         .iter()
@@ -159,7 +184,7 @@ pub fn trace_aircraft<A: AeroModel + ModelChecks>(
         .chain(u.iter())
         .map(|s| s.id())
         .collect();
-    let (m, k, uu, a, b, blocks) = t.with_graph(|gr| {
+    let (m, k, uu, a, b, blocks, actions_jacobian) = t.with_graph(|gr| {
         let mut cols: Vec<Vec<NodeId>> = Vec::with_capacity(vars.len());
         for v in &vars {
             let mut memo = HashMap::new();
@@ -180,7 +205,14 @@ pub fn trace_aircraft<A: AeroModel + ModelChecks>(
             })
             .collect();
         let (a, b, blocks) = blocks::state_space(gr, &m, &k, &uu);
-        (m, k, uu, a, b, blocks)
+        let mut acols: Vec<Vec<NodeId>> = Vec::with_capacity(action_vars.len());
+        for v in &action_vars {
+            let mut memo = HashMap::new();
+            acols.push(actions.iter().map(|r| gr.diff(*r, *v, &mut memo)).collect());
+        }
+        let na = action_vars.len();
+        let aj: Vec<NodeId> = (0..6 * na).map(|q| acols[q % na][q / na]).collect();
+        (m, k, uu, a, b, blocks, aj)
     });
     let domain = bounds
         .into_iter()
@@ -219,6 +251,8 @@ pub fn trace_aircraft<A: AeroModel + ModelChecks>(
         u: uu,
         a,
         b,
+        actions,
+        actions_jacobian,
         blocks,
         domain,
         assumptions,

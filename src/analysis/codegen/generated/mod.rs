@@ -11,13 +11,16 @@
 #[rustfmt::skip]
 pub mod trainer;
 
+use crate::aero::buildup::{ModelChecks, TracedBound};
 use crate::analysis::linearize::{
     diagnose_mass_matrix, reference_xdot, ImplicitSystem, Linearization,
 };
 use crate::error::{Error, Result};
+use crate::model::aerodynamics::{Actions, AeroModel, AirData};
 use crate::model::equations::{input, state, N_STATES};
 use crate::model::scalar::{lift, Scalar};
-use nalgebra::{SMatrix, SVector};
+use crate::model::symbolic::Sym;
+use nalgebra::{SMatrix, SVector, Vector3};
 
 /// `NAME::residual`: `F(x', x, u; rho)` into the last argument; 0 or 1 (not
 /// finite).
@@ -41,9 +44,21 @@ pub type StateSpaceFn = fn(
 /// violated (listed in the module's header).
 pub type DomainFn = fn(&[f64; 9], &[f64; 4], f64) -> i32;
 
-/// The four functions of a generated Rust module.
+/// `NAME::actions`: the aerodynamic and propulsive force and moment `(X,
+/// Y, Z, L, M, N)` alone (N, N m, body axes at G, (2.35)).
+pub type ActionsFn = fn(&[f64; 9], &[f64; 9], &[f64; 4], f64, &mut [f64; 6]) -> i32;
+/// `NAME::actions_jacobian`: the actions and their Jacobian (6 x 14,
+/// row-major, columns `U, V, W, p, q, r, U', V', W', dT, de, da, dr, rho`).
+pub type ActionsJacobianFn =
+    fn(&[f64; 9], &[f64; 9], &[f64; 4], f64, &mut [f64; 6], &mut [f64; 84]) -> i32;
+
+/// The functions of a generated Rust module.
 #[derive(Debug, Clone, Copy)]
 pub struct GeneratedFunctions {
+    /// `actions`.
+    pub actions: ActionsFn,
+    /// `actions_jacobian`.
+    pub actions_jacobian: ActionsJacobianFn,
     /// `residual`.
     pub residual: ResidualFn,
     /// `jacobians`.
@@ -68,6 +83,8 @@ pub struct GeneratedModel {
 /// The checked-in generated `trainer` ([`trainer`]).
 pub fn trainer_functions() -> GeneratedFunctions {
     GeneratedFunctions {
+        actions: trainer::actions,
+        actions_jacobian: trainer::actions_jacobian,
         residual: trainer::residual,
         jacobians: trainer::jacobians,
         state_space: trainer::state_space,
@@ -228,5 +245,113 @@ impl ImplicitSystem<N_STATES, 4> for GeneratedModel {
     ) {
         let (m, k, u, _) = self.jacobians_f64(&arr(xdot0), &arr(x0), &arr(u0));
         (m, k, u)
+    }
+}
+
+/// A generated aerodynamic model: the actions of a generated module as an
+/// [`AeroModel`], so that every analysis of the crate (trim, linearization,
+/// sweep, modes) runs on generated code with the rigid-body equations
+/// (2.36) around it. The value comes from `actions`; for a dual-number
+/// argument, the first-order expansion `A0 + J (a - a0)` over the air data
+/// `a = (v, omega, v', u, rho)` with the generated Jacobian `J` (exact first
+/// derivatives; a second-order scalar gets zero second derivatives, so
+/// only the first-order duals of trim, linearization and sweep are
+/// meaningful). The checks of the model's domain are those of `checks`
+/// (the model it was generated from).
+#[derive(Debug, Clone)]
+pub struct GeneratedAero<C> {
+    /// The generated functions.
+    pub functions: GeneratedFunctions,
+    /// The domain checks and one-sided notes ([`ModelChecks`]).
+    pub checks: C,
+}
+
+impl<C> AeroModel for GeneratedAero<C> {
+    #[inline]
+    fn actions<D: Scalar>(&self, air: &AirData<D>) -> Actions<D> {
+        let mut x = [0.0; 9];
+        let mut xd = [0.0; 9];
+        for i in 0..3 {
+            x[i] = air.v[i].re();
+            x[3 + i] = air.omega[i].re();
+            xd[i] = air.v_dot[i].re();
+        }
+        let u: [f64; 4] = std::array::from_fn(|i| air.controls[i].re());
+        let rho = air.rho.re();
+        let mut a0 = [0.0; 6];
+        if std::any::TypeId::of::<D>() == std::any::TypeId::of::<f64>() {
+            (self.functions.actions)(&xd, &x, &u, rho, &mut a0);
+            return Actions {
+                force: Vector3::new(lift(a0[0]), lift(a0[1]), lift(a0[2])),
+                moment: Vector3::new(lift(a0[3]), lift(a0[4]), lift(a0[5])),
+            };
+        }
+        let mut j = [0.0; 84];
+        (self.functions.actions_jacobian)(&xd, &x, &u, rho, &mut a0, &mut j);
+        let args: [D; 14] = [
+            air.v[0],
+            air.v[1],
+            air.v[2],
+            air.omega[0],
+            air.omega[1],
+            air.omega[2],
+            air.v_dot[0],
+            air.v_dot[1],
+            air.v_dot[2],
+            air.controls[0],
+            air.controls[1],
+            air.controls[2],
+            air.controls[3],
+            air.rho,
+        ];
+        let d: [D; 14] = std::array::from_fn(|k| args[k] - lift::<D>(args[k].re()));
+        let out: [D; 6] = std::array::from_fn(|i| {
+            let mut s: D = lift(a0[i]);
+            for k in 0..14 {
+                let c = j[i * 14 + k];
+                if c != 0.0 {
+                    s += d[k] * c;
+                }
+            }
+            s
+        });
+        Actions {
+            force: Vector3::new(out[0], out[1], out[2]),
+            moment: Vector3::new(out[3], out[4], out[5]),
+        }
+    }
+}
+
+impl<C: ModelChecks> ModelChecks for GeneratedAero<C> {
+    fn check_domain(&self, air: &AirData<f64>) -> Result<()> {
+        self.checks.check_domain(air)
+    }
+    fn one_sided(&self, air: &AirData<f64>) -> Vec<String> {
+        self.checks.one_sided(air)
+    }
+    fn check_airspeed(&self, airspeed: f64) -> Result<()> {
+        self.checks.check_airspeed(airspeed)
+    }
+    fn traced_domain(&self, air: &AirData<Sym>) -> Vec<TracedBound> {
+        self.checks.traced_domain(air)
+    }
+}
+
+/// The trainer (`aircraft/trainer.toml`, loaded as `ac`) with its
+/// aerodynamic model replaced by the checked-in generated one
+/// ([`trainer`]); mass, geometry, limits and checks are `ac`'s.
+pub fn trainer_aircraft(
+    ac: &crate::buildup::NonlinearAircraft<crate::buildup::BuildUp>,
+) -> crate::buildup::NonlinearAircraft<GeneratedAero<crate::buildup::BuildUp>> {
+    crate::buildup::NonlinearAircraft {
+        name: format!("{} (generated)", ac.name),
+        mass: ac.mass,
+        geometry: ac.geometry,
+        aero: GeneratedAero {
+            functions: trainer_functions(),
+            checks: ac.aero.clone(),
+        },
+        limits: ac.limits,
+        g: ac.g,
     }
 }
