@@ -571,8 +571,8 @@ fn readme_example_file_loads() {
 
 /// The command examples of the README and the guide run as printed: every
 /// `flightlin ...` line of a ```sh block exits with status 0 and prints
-/// something (an output path `-o PATH` or `> PATH` goes to a temporary
-/// directory), and every `$ flightlin ...` example of a ```text block, and
+/// something (an output path `-o PATH`, `--out PATH` or `> PATH` goes to a
+/// temporary directory), and every `$ flightlin ...` example of a ```text block, and
 /// each excerpt of `cargo run --release` (the command `flightlin` with no
 /// arguments), prints each line shown (those other than `...`).
 #[test]
@@ -622,7 +622,7 @@ fn guide_command_examples_run() {
         if let Some(i) = args.iter().position(|a| a == ">") {
             args.truncate(i);
         }
-        if let Some(i) = args.iter().position(|a| a == "-o") {
+        if let Some(i) = args.iter().position(|a| a == "-o" || a == "--out") {
             let name = std::path::Path::new(&args[i + 1])
                 .file_name()
                 .unwrap()

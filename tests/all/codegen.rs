@@ -494,3 +494,65 @@ fn a_sweep_on_the_generated_trainer_equals_the_generic_sweep() {
         }
     }
 }
+
+#[test]
+fn the_readme_c_example_compiles_and_prints_the_crate_numbers() {
+    let readme = include_str!("../../README.md");
+    let start = readme.find("```c\n").expect("a C example in the README") + 5;
+    let example = &readme[start..start + readme[start..].find("```").unwrap()];
+    assert!(example.lines().count() <= 12, "the README's C example is about ten lines");
+    let dir = scratch("readme");
+    let src = generate(Path::new(TRAINER), LangArg::C, Some("trainer")).unwrap();
+    std::fs::write(dir.join("trainer.c"), src).unwrap();
+    std::fs::write(dir.join("main.c"), example).unwrap();
+    let exe = dir.join("example");
+    let o = Command::new(cc())
+        .args(["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-O2"])
+        .arg(dir.join("main.c"))
+        .arg(dir.join("trainer.c"))
+        .arg("-o")
+        .arg(&exe)
+        .arg("-lm")
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let run = Command::new(&exe).output().unwrap();
+    assert!(run.status.success());
+    let out = String::from_utf8(run.stdout).unwrap();
+    // the same two entries of K from the crate at the README's numbers
+    let ac = load(TRAINER).unwrap();
+    let p: Point = (
+        [0.0; 9],
+        [59.99295, 0.0, 0.919616, 0.0, 0.0, 0.0, 0.0, 0.01532828, 0.0],
+        [0.47103, 0.0273658, 0.0, 0.0],
+        1.111642,
+    );
+    let (_, _, k, _) = reference(&ac, &p);
+    let want = format!(
+        "dZ/dW = {} N s/m, dM/dq = {} N m s",
+        c_g(k[(2, 2)]),
+        c_g(k[(4, 4)])
+    );
+    assert_eq!(out.trim(), want);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `x` as C's `%g` prints it (6 significant digits, trailing zeros dropped).
+fn c_g(x: f64) -> String {
+    let e = x.abs().log10().floor() as i32;
+    if (-5..6).contains(&e) {
+        let s = format!("{:.*}", (5 - e).max(0) as usize, x);
+        let s = if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s
+        };
+        s
+    } else {
+        let m = format!("{:.5e}", x);
+        let (mant, exp) = m.split_once('e').unwrap();
+        let mant = mant.trim_end_matches('0').trim_end_matches('.');
+        let exp: i32 = exp.parse().unwrap();
+        format!("{mant}e{}{:02}", if exp < 0 { '-' } else { '+' }, exp.abs())
+    }
+}
