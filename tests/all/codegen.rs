@@ -500,14 +500,24 @@ fn the_readme_c_example_compiles_and_prints_the_crate_numbers() {
     let readme = include_str!("../../README.md");
     let start = readme.find("```c\n").expect("a C example in the README") + 5;
     let example = &readme[start..start + readme[start..].find("```").unwrap()];
-    assert!(example.lines().count() <= 12, "the README's C example is about ten lines");
+    assert!(
+        example.lines().count() <= 12,
+        "the README's C example is about ten lines"
+    );
     let dir = scratch("readme");
     let src = generate(Path::new(TRAINER), LangArg::C, Some("trainer")).unwrap();
     std::fs::write(dir.join("trainer.c"), src).unwrap();
     std::fs::write(dir.join("main.c"), example).unwrap();
     let exe = dir.join("example");
     let o = Command::new(cc())
-        .args(["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-O2"])
+        .args([
+            "-std=c99",
+            "-Wall",
+            "-Wextra",
+            "-Werror",
+            "-pedantic",
+            "-O2",
+        ])
         .arg(dir.join("main.c"))
         .arg(dir.join("trainer.c"))
         .arg("-o")

@@ -341,9 +341,9 @@ impl<C: ModelChecks> ModelChecks for GeneratedAero<C> {
 /// aerodynamic model replaced by the checked-in generated one
 /// ([`trainer`]); mass, geometry, limits and checks are `ac`'s.
 pub fn trainer_aircraft(
-    ac: &crate::buildup::NonlinearAircraft<crate::buildup::BuildUp>,
-) -> crate::buildup::NonlinearAircraft<GeneratedAero<crate::buildup::BuildUp>> {
-    crate::buildup::NonlinearAircraft {
+    ac: &crate::aero::buildup::NonlinearAircraft<crate::aero::buildup::BuildUp>,
+) -> crate::aero::buildup::NonlinearAircraft<GeneratedAero<crate::aero::buildup::BuildUp>> {
+    crate::aero::buildup::NonlinearAircraft {
         name: format!("{} (generated)", ac.name),
         mass: ac.mass,
         geometry: ac.geometry,
