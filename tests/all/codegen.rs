@@ -228,8 +228,14 @@ fn cc() -> String {
 /// Generate C for `file`, compile it with the strict flags of the issue and
 /// the harness, run it on `points`; one line of numbers per point.
 fn run_c(file: &str, name: &str, points: &[Point]) -> Vec<Vec<f64>> {
-    let dir = scratch(name);
     let src = generate(Path::new(file), LangArg::C, Some(name)).unwrap();
+    run_c_source(&src, name, points)
+}
+
+/// Compile the generated C `src` (functions `name_...`) with the harness
+/// and run it on `points`.
+fn run_c_source(src: &str, name: &str, points: &[Point]) -> Vec<Vec<f64>> {
+    let dir = scratch(name);
     std::fs::write(dir.join("gen.c"), &src).unwrap();
     std::fs::write(dir.join("harness.c"), HARNESS.replace("NAME", name)).unwrap();
     let obj = Command::new(cc())
@@ -564,5 +570,68 @@ fn c_g(x: f64) -> String {
         let mant = mant.trim_end_matches('0').trim_end_matches('.');
         let exp: i32 = exp.parse().unwrap();
         format!("{mant}e{}{:02}", if exp < 0 { '-' } else { '+' }, exp.abs())
+    }
+}
+
+/// A user's own model, traced through the library: drag along -x with a
+/// speed-dependent coefficient and a pitch damping moment, `rho` used.
+struct UserModel;
+
+impl flightlin::model::aerodynamics::AeroModel for UserModel {
+    fn actions<D: flightlin::model::scalar::Scalar>(
+        &self,
+        air: &flightlin::model::aerodynamics::AirData<D>,
+    ) -> flightlin::model::aerodynamics::Actions<D> {
+        let v2 = air.v.dot(&air.v);
+        let va = v2.sqrt();
+        let mut a = flightlin::model::aerodynamics::Actions::zero();
+        let cd = D::from(0.03) + D::from(1e-4) * va + air.controls[1] * air.controls[1];
+        a.force[0] = -air.rho * v2 * cd * 5.0 + air.controls[0] * 2000.0;
+        a.force[2] = -air.rho * v2 * (D::from(0.4) + air.v[2] / va * 4.5) * 8.0;
+        a.moment[1] = -air.rho * va * air.omega[1] * 300.0 - air.v_dot[2] * 20.0;
+        a
+    }
+}
+impl flightlin::buildup::ModelChecks for UserModel {}
+
+#[test]
+fn a_users_own_model_is_traced_through_the_library() {
+    use flightlin::analysis::codegen::{emit, trace_aircraft, Lang, Provenance};
+    use flightlin::model::equations::RigidAircraft;
+    use flightlin::model::rigid_body::MassProperties;
+    let mass = MassProperties::new(900.0, 1000.0, 1500.0, 2000.0, 50.0).unwrap();
+    let traced = trace_aircraft(&mass, 9.80665, &UserModel).unwrap();
+    let p = Provenance {
+        aircraft: "user".into(),
+        file: "(a Rust AeroModel)".into(),
+        sha256: "-".into(),
+        command: "flightlin::analysis::codegen::emit".into(),
+    };
+    let src = emit(&traced, Lang::C, "user", &p).unwrap();
+    let mut r = Lcg(3);
+    let points: Vec<Point> = (0..200)
+        .map(|_| random_point(&mut r, (-0.3, 0.4)))
+        .collect();
+    let rows = run_c_source(&src, "user", &points);
+    for (pt, row) in points.iter().zip(&rows) {
+        let ac = RigidAircraft {
+            mass,
+            g: 9.80665,
+            rho: pt.3,
+            altitude: None,
+            speed_of_sound: None,
+            aero: UserModel,
+        };
+        let (xd, x, u) = (
+            SVector::from(pt.0),
+            SVector::from(pt.1),
+            SVector::<f64, 4>::from(pt.2),
+        );
+        let f = residual(&ac, &xd, &x, &u);
+        let (m, k, uu) = jacobians(&ac, &xd, &x, &u);
+        assert!(rel(&row[4..13], f.as_slice()) <= 1e-13);
+        assert!(rel(&row[13..94], &row_major(&m)) <= 1e-13);
+        assert!(rel(&row[94..175], &row_major(&k)) <= 1e-13);
+        assert!(rel(&row[175..211], &row_major(&uu)) <= 1e-13);
     }
 }

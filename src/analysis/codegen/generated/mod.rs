@@ -4,9 +4,12 @@
 //! [`trainer`] is `flightlin codegen aircraft/trainer.toml --lang rust
 //! --name trainer`, the benchmark's aircraft; a test regenerates it and
 //! compares the bytes (a build script cannot run the crate's own tracer).
-//! A model of your own: generate its module with [`crate::analysis::codegen::emit`]
-//! (or the command), include it in your crate, and wrap its functions with
-//! [`GeneratedFunctions::of_module`]-style literals as [`trainer_model`] does.
+//! A model of your own: generate its module with
+//! [`crate::analysis::codegen::emit`] (after
+//! [`crate::analysis::codegen::trace_aircraft`]) or the command, include it
+//! in your crate, and fill a [`GeneratedFunctions`] with its functions as
+//! [`trainer_functions`] does; [`GeneratedModel`] and [`GeneratedAero`] then
+//! run the crate on it.
 
 #[rustfmt::skip]
 pub mod trainer;
