@@ -62,6 +62,37 @@ pub trait Scalar: DualNum<Primitive = f64> + Copy + nalgebra::Scalar {
             other()
         }
     }
+
+    /// A function defined piece by piece over the segments `[x_i, x_{i+1}]`
+    /// of the breakpoints `x` (`breakpoints`: at least two, strictly
+    /// increasing, neither checked here, in the unit of `arg`, rad for an
+    /// angle): `piece(i)` on segment `i`, `0 <= i <= x.len() - 2`, chosen by
+    /// `arg`. Segment `i` is the largest `i` with `arg >= x_i`, or 0 when
+    /// there is none: the segment above at an interior breakpoint, the last
+    /// segment at and beyond the upper end, segment 0 below the lower end
+    /// and for a NaN `arg`. For the interpolation tables of the build-up
+    /// (linear and bilinear pieces, extrapolated outside by the end
+    /// segments); the tables check their breakpoints when built.
+    ///
+    /// A number finds its segment by a binary search on its value and runs
+    /// `piece` once (so a derivative at a breakpoint is one-sided: from the
+    /// segment above, at the upper end from below); a tracing scalar runs
+    /// `piece` for every segment and records the chain of selections
+    /// `select(arg >= x_{n-2}, piece(n-2), select(arg >= x_{n-3}, ...,
+    /// select(arg >= x_1, piece(1), piece(0))))` (`n = x.len()`), so that its
+    /// formula is right on every segment, not only on the sample's.
+    #[inline(always)]
+    fn piecewise(arg: Self, breakpoints: &[f64], mut piece: impl FnMut(usize) -> Self) -> Self {
+        piece(segment(breakpoints, arg.re()))
+    }
+}
+
+/// The segment `i` of [`Scalar::piecewise`] for the value `xr`: the number
+/// of breakpoints at or below `xr`, less one, within `0..=x.len() - 2`.
+#[inline(always)]
+fn segment(x: &[f64], xr: f64) -> usize {
+    let k = x.partition_point(|&b| b <= xr);
+    k.saturating_sub(1).min(x.len() - 2)
 }
 
 impl Scalar for f64 {}
@@ -90,6 +121,15 @@ impl Scalar for Sym {
         other: impl FnOnce() -> Self,
     ) -> Self {
         Sym::select(lhs, op, rhs, then(), other())
+    }
+
+    fn piecewise(arg: Self, breakpoints: &[f64], mut piece: impl FnMut(usize) -> Self) -> Self {
+        let last = breakpoints.len().saturating_sub(2);
+        let mut f = piece(0);
+        for (i, &x) in breakpoints.iter().enumerate().take(last + 1).skip(1) {
+            f = Sym::select(arg, Cmp::Ge, x, piece(i), f);
+        }
+        f
     }
 }
 
