@@ -5,6 +5,7 @@
 use super::terms::{Variable, N_VARIABLES};
 use crate::error::{Error, Result};
 use crate::model::scalar::{lift, Scalar};
+use crate::model::symbolic::Cmp;
 
 /// What a table does with an argument outside its breakpoints.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -17,14 +18,6 @@ pub enum OutOfRangePolicy {
     ///
     /// [`ModelChecks::check_domain`]: super::ModelChecks::check_domain
     Error,
-}
-
-/// The segment `[x_i, x_{i+1}]` used for the real argument `x`: the one
-/// above at an interior breakpoint, the last one at the upper end, the end
-/// segments outside.
-fn segment(x: &[f64], xr: f64) -> usize {
-    let k = x.partition_point(|&b| b <= xr);
-    k.saturating_sub(1).min(x.len() - 2)
 }
 
 fn check_breakpoints(name: &str, arg: &str, x: &[f64]) -> Result<()> {
@@ -102,22 +95,38 @@ impl Table1 {
         Ok(())
     }
 
-    /// The interpolated value at `a`.
+    /// The interpolated value at `a`: on the segment `i` of `a`
+    /// ([`Scalar::piecewise`]) `(a - x_i) (y_{i+1} - y_i) / (x_{i+1} - x_i) +
+    /// y_i`; with the `clamp` policy `y_0` below `x_0` and `y_{n-1}` above
+    /// `x_{n-1}` ([`Scalar::select`]). The choices are those two methods,
+    /// not branches on the value: a number takes them as branches, a
+    /// tracing scalar records every segment and both sides of the clamp.
     pub fn eval<D: Scalar>(&self, a: D) -> D {
         let (x, y) = (&self.x, &self.values);
         let n = x.len();
-        let ar = a.re();
-        if self.policy == OutOfRangePolicy::Clamp {
-            if ar < x[0] {
-                return lift(y[0]);
-            }
-            if ar > x[n - 1] {
-                return lift(y[n - 1]);
-            }
+        // the piece is inlined into both arms below, so that a number's
+        // lookup makes no call (the large duals included)
+        let inside = || {
+            D::piecewise(
+                a,
+                x,
+                #[inline(always)]
+                |i| {
+                    let slope = (y[i + 1] - y[i]) / (x[i + 1] - x[i]);
+                    (a - x[i]) * slope + y[i]
+                },
+            )
+        };
+        match self.policy {
+            OutOfRangePolicy::Clamp => D::select(
+                a,
+                Cmp::Lt,
+                x[0],
+                || lift(y[0]),
+                || D::select(a, Cmp::Gt, x[n - 1], || lift(y[n - 1]), inside),
+            ),
+            OutOfRangePolicy::Error => inside(),
         }
-        let i = segment(x, ar);
-        let slope = (y[i + 1] - y[i]) / (x[i + 1] - x[i]);
-        (a - x[i]) * slope + y[i]
     }
 }
 
@@ -187,31 +196,71 @@ impl Table2 {
         Ok(())
     }
 
-    fn coordinate<D: Scalar>(&self, bp: &[f64], a: D) -> (usize, D) {
-        let n = bp.len();
-        let ar = a.re();
-        let a = if self.policy == OutOfRangePolicy::Clamp && ar < bp[0] {
-            lift(bp[0])
-        } else if self.policy == OutOfRangePolicy::Clamp && ar > bp[n - 1] {
-            lift(bp[n - 1])
-        } else {
-            a
-        };
-        let i = segment(bp, a.re());
-        (i, (a - bp[i]) * (1.0 / (bp[i + 1] - bp[i])))
+    /// The argument `a` of the breakpoints `bp` as the table uses it:
+    /// with the `clamp` policy held at `bp_0` below and at `bp_{n-1}` above
+    /// ([`Scalar::select`]), else `a` itself.
+    #[inline(always)]
+    fn argument<D: Scalar>(&self, bp: &[f64], a: D) -> D {
+        match self.policy {
+            OutOfRangePolicy::Clamp => {
+                let n = bp.len();
+                D::select(
+                    a,
+                    Cmp::Lt,
+                    bp[0],
+                    || lift(bp[0]),
+                    || D::select(a, Cmp::Gt, bp[n - 1], || lift(bp[n - 1]), || a),
+                )
+            }
+            OutOfRangePolicy::Error => a,
+        }
     }
 
-    /// The interpolated value at `(a0, a1)`.
+    /// The coordinate `(a - bp_i) / (bp_{i+1} - bp_i)` of `a` in the
+    /// segment `i` of the breakpoints `bp` (0 at `bp_i`, 1 at `bp_{i+1}`).
+    #[inline(always)]
+    fn coordinate<D: Scalar>(bp: &[f64], i: usize, a: D) -> D {
+        (a - bp[i]) * (1.0 / (bp[i + 1] - bp[i]))
+    }
+
+    /// The interpolated value at `(a0, a1)`: the arguments clamped (policy
+    /// `clamp`), then on the cell `(i, j)` of their segments (a
+    /// [`Scalar::piecewise`] over the first argument of a piecewise over
+    /// the second) the bilinear `(1 - tx)(1 - ty) f_ij + tx (1 - ty)
+    /// f_{i+1,j} + (1 - tx) ty f_{i,j+1} + tx ty f_{i+1,j+1}` in the cell's
+    /// coordinates `tx`, `ty`. The choices are [`Scalar::select`] and
+    /// [`Scalar::piecewise`], not branches on the value: a number takes them
+    /// as branches, a tracing scalar records every cell and both sides of
+    /// the clamps.
     pub fn eval<D: Scalar>(&self, a0: D, a1: D) -> D {
-        let (i, tx) = self.coordinate(&self.x, a0);
-        let (j, ty) = self.coordinate(&self.y, a1);
         let m = self.y.len();
         let f = |ii: usize, jj: usize| self.values[ii * m + jj];
-        let one = D::one();
-        (one - tx) * (one - ty) * f(i, j)
-            + tx * (one - ty) * f(i + 1, j)
-            + (one - tx) * ty * f(i, j + 1)
-            + tx * ty * f(i + 1, j + 1)
+        // the first argument clamped, its segment and coordinate, then the
+        // second's, and the cell's formula: for a number these operations in
+        // this order, and no call (the pieces are inlined)
+        let a0 = self.argument(&self.x, a0);
+        D::piecewise(
+            a0,
+            &self.x,
+            #[inline(always)]
+            |i| {
+                let tx = Self::coordinate(&self.x, i, a0);
+                let a1 = self.argument(&self.y, a1);
+                D::piecewise(
+                    a1,
+                    &self.y,
+                    #[inline(always)]
+                    |j| {
+                        let ty = Self::coordinate(&self.y, j, a1);
+                        let one = D::one();
+                        (one - tx) * (one - ty) * f(i, j)
+                            + tx * (one - ty) * f(i + 1, j)
+                            + (one - tx) * ty * f(i, j + 1)
+                            + tx * ty * f(i + 1, j + 1)
+                    },
+                )
+            },
+        )
     }
 }
 
