@@ -63,6 +63,14 @@
 //! outside it with [`Error::OutOfRange`]. [`ModelChecks::one_sided`] lists
 //! the tables whose argument sits on a breakpoint or is clamped.
 //!
+//! The segment and the clamp are chosen by [`Scalar::piecewise`] and
+//! [`Scalar::select`], not by branches on the value: the numbers take them
+//! as the branches above, and the tracing scalar
+//! [`crate::model::symbolic::Sym`] records them as selections over every
+//! segment and both sides of a clamp, so that a traced formula is right
+//! outside the sample's segment too (`aircraft/tables.toml` is an aircraft
+//! made of tables for testing that).
+//!
 //! # Aircraft file (TOML)
 //!
 //! Every key in SI units and radians; angles in degrees only through keys
