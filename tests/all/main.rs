@@ -40,6 +40,7 @@ mod rigid_body;
 mod sensitivity;
 mod state_forms;
 mod symbolic;
+mod table_trace;
 mod text_views;
 mod transfer;
 mod trim;
