@@ -36,9 +36,15 @@ impl Lcg {
 type Point = ([f64; 9], [f64; 9], [f64; 4], f64);
 
 fn random_point(r: &mut Lcg, alpha_range: (f64, f64)) -> Point {
+    random_point_in(r, alpha_range, 0.3, 0.4)
+}
+
+/// A point with alpha in `alpha_range`, |beta| below `beta_max` and |de|,
+/// |da|, |dr| below `deflection` (rad).
+fn random_point_in(r: &mut Lcg, alpha_range: (f64, f64), beta_max: f64, deflection: f64) -> Point {
     let va = r.range(25.0, 95.0);
     let alpha = r.range(alpha_range.0, alpha_range.1);
-    let beta = r.range(-0.3, 0.3);
+    let beta = r.range(-beta_max, beta_max);
     let x = [
         va * alpha.cos() * beta.cos(),
         va * beta.sin(),
@@ -53,9 +59,9 @@ fn random_point(r: &mut Lcg, alpha_range: (f64, f64)) -> Point {
     let xd: [f64; 9] = std::array::from_fn(|_| r.range(-5.0, 5.0));
     let u = [
         r.range(0.0, 1.0),
-        r.range(-0.4, 0.4),
-        r.range(-0.4, 0.4),
-        r.range(-0.4, 0.4),
+        r.range(-deflection, deflection),
+        r.range(-deflection, deflection),
+        r.range(-deflection, deflection),
     ];
     (xd, x, u, r.range(0.4, 1.3))
 }
@@ -184,8 +190,14 @@ fn regenerating_the_trainer_gives_the_same_bytes() {
     assert_eq!(c1, c2);
 }
 
+/// A fresh directory of its own for each call (tests run in parallel).
 fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("flightlin-codegen-{}-{name}", std::process::id()));
+    static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let k = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let d = std::env::temp_dir().join(format!(
+        "flightlin-codegen-{}-{name}-{k}",
+        std::process::id()
+    ));
     std::fs::create_dir_all(&d).unwrap();
     d
 }
@@ -634,4 +646,169 @@ fn a_users_own_model_is_traced_through_the_library() {
         assert!(rel(&row[94..175], &row_major(&k)) <= 1e-13);
         assert!(rel(&row[175..211], &row_major(&uu)) <= 1e-13);
     }
+}
+
+const TABLES: &str = "aircraft/tables.toml";
+
+#[test]
+fn generated_c_for_the_table_aircraft_equals_the_crate_on_every_segment() {
+    // alpha over [-0.3, 0.5] and beta over [-0.4, 0.4] cross every segment
+    // of the alpha tables (breakpoints -0.2..0.4) and of the beta axis
+    // (-0.3..0.3), and both ends beyond them; de over [-0.45, 0.45] the
+    // de axis (-0.35..0.35). Not exactly on a breakpoint: there the crate
+    // (libm's atan2) and the C (the system's) may differ by an ulp and
+    // take the segments on either side.
+    let mut r = Lcg(2024);
+    let points: Vec<Point> = (0..1000)
+        .map(|_| random_point_in(&mut r, (-0.3, 0.5), 0.4, 0.45))
+        .collect();
+    // every segment and both outsides of every axis are visited
+    let alpha = |p: &Point| p.1[2].atan2(p.1[0]);
+    let beta = |p: &Point| (p.1[1] / (p.1[0].hypot(p.1[1]).hypot(p.1[2]))).asin();
+    let axes: [(&str, Vec<f64>, Box<dyn Fn(&Point) -> f64>); 4] = [
+        (
+            "alpha",
+            vec![-0.2, -0.1, 0.0, 0.1, 0.2, 0.3, 0.4],
+            Box::new(alpha),
+        ),
+        ("Cl alpha", vec![-0.2, 0.0, 0.15, 0.3], Box::new(alpha)),
+        ("beta", vec![-0.3, -0.1, 0.0, 0.1, 0.3], Box::new(beta)),
+        (
+            "de",
+            vec![-0.35, -0.15, 0.0, 0.15, 0.35],
+            Box::new(|p: &Point| p.2[1]),
+        ),
+    ];
+    for (name, bp, of) in &axes {
+        let mut seen = vec![0usize; bp.len() + 1];
+        for p in &points {
+            seen[bp.partition_point(|b| *b <= of(p))] += 1;
+        }
+        assert!(seen.iter().all(|n| *n > 0), "{name}: {seen:?}");
+    }
+    c_equals_the_crate(TABLES, "tables", &points);
+}
+
+#[test]
+fn domain_codes_of_the_table_aircraft() {
+    let src = generate(Path::new(TABLES), LangArg::C, Some("tables")).unwrap();
+    for line in [
+        "5  alpha outside the breakpoints [-0.2, 0.4] of table `aero.CL.tables[0]`",
+        "6  alpha outside the breakpoints [-0.2, 0.4] of table `aero.Cn.tables[0]`",
+        "7  beta outside the breakpoints [-0.3, 0.3] of table `aero.Cn.tables[0]`",
+    ] {
+        assert!(src.contains(line), "{line}");
+    }
+    let state = |alpha: f64, beta: f64| {
+        let va = 50.0;
+        (
+            [0.0; 9],
+            [
+                va * alpha.cos() * beta.cos(),
+                va * beta.sin(),
+                va * alpha.sin() * beta.cos(),
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+            ],
+            [0.5, 0.0, 0.0, 0.0],
+            1.0,
+        )
+    };
+    let pts = [
+        state(0.05, 0.0),
+        state(0.45, 0.0),
+        state(-0.25, 0.0),
+        state(0.05, 0.35),
+        state(0.05, -0.35),
+    ];
+    let rows = run_c_source(&src, "tables", &pts);
+    let codes: Vec<f64> = rows.iter().map(|r| r[3]).collect();
+    // alpha beyond either end: the first error table (CL) names it
+    assert_eq!(codes, vec![0.0, 5.0, 5.0, 7.0, 7.0]);
+}
+
+const RUST_HARNESS: &str = r#"
+#[allow(dead_code)] // the harness calls three of the module's functions
+mod NAME;
+use std::io::Read;
+fn main() {
+    let mut s = String::new();
+    std::io::stdin().read_to_string(&mut s).unwrap();
+    let v: Vec<f64> = s.split_whitespace().map(|t| t.parse().unwrap()).collect();
+    for p in v.chunks(23) {
+        let xd: [f64; 9] = p[0..9].try_into().unwrap();
+        let x: [f64; 9] = p[9..18].try_into().unwrap();
+        let u: [f64; 4] = p[18..22].try_into().unwrap();
+        let (mut f, mut m, mut k, mut uu) = ([0.0; 9], [0.0; 81], [0.0; 81], [0.0; 36]);
+        let s1 = NAME::residual(&xd, &x, &u, p[22], &mut f);
+        let s2 = NAME::jacobians(&xd, &x, &u, p[22], &mut m, &mut k, &mut uu);
+        let mut line = format!("{s1} {s2} 0 {}", NAME::domain(&x, &u, p[22]));
+        for y in f.iter().chain(&m).chain(&k).chain(&uu) {
+            line.push_str(&format!(" {y:e}"));
+        }
+        println!("{line}");
+    }
+}
+"#;
+
+#[test]
+fn generated_rust_for_the_table_aircraft_equals_the_crate_on_every_segment() {
+    // the generated module compiled by rustc on its own (only std), with
+    // the lints of the crate denied
+    let name = "tables";
+    let dir = scratch("rust");
+    let src = generate(Path::new(TABLES), LangArg::Rust, Some(name)).unwrap();
+    std::fs::write(dir.join(format!("{name}.rs")), &src).unwrap();
+    std::fs::write(dir.join("main.rs"), RUST_HARNESS.replace("NAME", name)).unwrap();
+    let rustc = std::env::var("RUSTC").unwrap_or_else(|_| "rustc".into());
+    let exe = dir.join("harness");
+    let o = Command::new(rustc)
+        .args(["--edition", "2021", "-O", "-D", "warnings"])
+        .arg(dir.join("main.rs"))
+        .arg("-o")
+        .arg(&exe)
+        .output()
+        .unwrap();
+    assert!(
+        o.status.success(),
+        "the generated Rust does not compile cleanly:\n{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let mut r = Lcg(77);
+    let points: Vec<Point> = (0..1000)
+        .map(|_| random_point_in(&mut r, (-0.3, 0.5), 0.4, 0.45))
+        .collect();
+    let mut input = String::new();
+    for p in &points {
+        for v in p.0.iter().chain(p.1.iter()).chain(p.2.iter()) {
+            input.push_str(&format!("{v:e} "));
+        }
+        input.push_str(&format!("{:e}\n", p.3));
+    }
+    std::fs::write(dir.join("points.txt"), input).unwrap();
+    let out = Command::new(&exe)
+        .stdin(std::fs::File::open(dir.join("points.txt")).unwrap())
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let ac = load(TABLES).unwrap();
+    let text = String::from_utf8(out.stdout).unwrap();
+    let rows: Vec<Vec<f64>> = text
+        .lines()
+        .map(|l| l.split_whitespace().map(|t| t.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), points.len());
+    for (p, row) in points.iter().zip(&rows) {
+        assert_eq!(&row[..2], &[0.0, 0.0]);
+        let (f, m, k, u) = reference(&ac, p);
+        assert!(rel(&row[4..13], f.as_slice()) <= 1e-13, "F at {p:?}");
+        assert!(rel(&row[13..94], &row_major(&m)) <= 1e-13, "M at {p:?}");
+        assert!(rel(&row[94..175], &row_major(&k)) <= 1e-13, "K at {p:?}");
+        assert!(rel(&row[175..211], &row_major(&u)) <= 1e-13, "U at {p:?}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
 }
