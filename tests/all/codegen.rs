@@ -248,7 +248,7 @@ fn run_c(file: &str, name: &str, points: &[Point]) -> Vec<Vec<f64>> {
 /// and run it on `points`.
 fn run_c_source(src: &str, name: &str, points: &[Point]) -> Vec<Vec<f64>> {
     let dir = scratch(name);
-    std::fs::write(dir.join("gen.c"), &src).unwrap();
+    std::fs::write(dir.join("gen.c"), src).unwrap();
     std::fs::write(dir.join("harness.c"), HARNESS.replace("NAME", name)).unwrap();
     let obj = Command::new(cc())
         .args([
@@ -665,7 +665,8 @@ fn generated_c_for_the_table_aircraft_equals_the_crate_on_every_segment() {
     // every segment and both outsides of every axis are visited
     let alpha = |p: &Point| p.1[2].atan2(p.1[0]);
     let beta = |p: &Point| (p.1[1] / (p.1[0].hypot(p.1[1]).hypot(p.1[2]))).asin();
-    let axes: [(&str, Vec<f64>, Box<dyn Fn(&Point) -> f64>); 4] = [
+    type Of = Box<dyn Fn(&Point) -> f64>;
+    let axes: [(&str, Vec<f64>, Of); 4] = [
         (
             "alpha",
             vec![-0.2, -0.1, 0.0, 0.1, 0.2, 0.3, 0.4],
