@@ -113,7 +113,9 @@ def test_the_gil_is_released():
     try:
         t0 = time.perf_counter()
         before = ticks
-        ac.sweep((1.0, 5.0, 20), (0.0, 20000.0, 500), cold=True)  # failing points: about 0.3 s
+        # 60,000 failing points: about 0.25 s on an idle 2-core machine (the
+        # call must last long enough for the other thread to tick)
+        ac.sweep((1.0, 5.0, 120), (0.0, 20000.0, 500), cold=True)
         elapsed = time.perf_counter() - t0
         during = ticks - before
     finally:
