@@ -1,7 +1,7 @@
 //! `flightlin codegen`: an aircraft file traced and printed as C99 or Rust
 //! ([`crate::analysis::codegen`]).
 
-use crate::analysis::codegen::{check_name, emit, trace_aircraft, Lang, Provenance};
+use crate::analysis::codegen::{check_name, emit_with, trace_aircraft, Lang, Layout, Provenance};
 use crate::error::{Error, Result};
 use clap::{Args, ValueEnum};
 use std::path::{Path, PathBuf};
@@ -33,6 +33,19 @@ pub struct CodegenArgs {
     /// output when omitted.
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Order of the matrices' entries in their arrays: `row-major`
+    /// (`M[9*i + j]`) or `column-major` (`M[i + 9*j]`, nalgebra's storage).
+    #[arg(long, value_enum, default_value_t = LayoutArg::RowMajor)]
+    pub layout: LayoutArg,
+}
+
+/// The matrix layout of `flightlin codegen`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum LayoutArg {
+    /// `M[9*i + j]` is row `i`, column `j`.
+    RowMajor,
+    /// `M[i + 9*j]` (nalgebra's storage).
+    ColumnMajor,
 }
 
 /// `name` made a C identifier: letters, digits and `_` kept (ASCII, lower
@@ -60,6 +73,16 @@ pub fn identifier_of(name: &str) -> String {
 /// The generated source for the aircraft file `file` in `lang`, named
 /// `name` (default from the aircraft), as `flightlin codegen` prints it.
 pub fn generate(file: &Path, lang: LangArg, name: Option<&str>) -> Result<String> {
+    generate_with(file, lang, LayoutArg::RowMajor, name)
+}
+
+/// [`generate`] with the matrices in `layout` order.
+pub fn generate_with(
+    file: &Path,
+    lang: LangArg,
+    layout: LayoutArg,
+    name: Option<&str>,
+) -> Result<String> {
     if let Some(n) = name {
         check_name(n)?;
     }
@@ -91,14 +114,24 @@ pub fn generate(file: &Path, lang: LangArg, name: Option<&str>) -> Result<String
         aircraft,
         file: shown.clone(),
         sha256: crate::analysis::codegen::sha256_hex(&bytes),
-        command: format!("flightlin codegen {shown} --lang {lang_name} --name {name}"),
+        command: format!(
+            "flightlin codegen {shown} --lang {lang_name} --name {name}{}",
+            match layout {
+                LayoutArg::RowMajor => "",
+                LayoutArg::ColumnMajor => " --layout column-major",
+            }
+        ),
     };
-    emit(&traced, lang, &name, &p)
+    let layout = match layout {
+        LayoutArg::RowMajor => Layout::RowMajor,
+        LayoutArg::ColumnMajor => Layout::ColumnMajor,
+    };
+    emit_with(&traced, lang, layout, &name, &p)
 }
 
 /// Run `flightlin codegen`.
 pub fn codegen_cmd(a: &CodegenArgs) -> Result<String> {
-    let src = generate(&a.file, a.lang, a.name.as_deref())?;
+    let src = generate_with(&a.file, a.lang, a.layout, a.name.as_deref())?;
     match &a.out {
         None => Ok(src),
         Some(p) => {

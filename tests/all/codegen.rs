@@ -9,7 +9,7 @@ use flightlin::analysis::codegen::generated::{trainer_model, GeneratedModel};
 use flightlin::analysis::linearize::{jacobians, linearize_aircraft, ImplicitSystem};
 use flightlin::analysis::trim::{trim, FlightCondition, TrimOptions};
 use flightlin::buildup::{load, BuildUp, NonlinearAircraft};
-use flightlin::cli::codegen::{generate, LangArg};
+use flightlin::cli::codegen::{generate, generate_with, LangArg, LayoutArg};
 use flightlin::model::equations::residual;
 use nalgebra::{SMatrix, SVector};
 use std::path::{Path, PathBuf};
@@ -177,12 +177,18 @@ fn the_generated_model_as_an_implicit_system_has_the_generic_jacobians() {
 
 #[test]
 fn regenerating_the_trainer_gives_the_same_bytes() {
-    let src = generate(Path::new(TRAINER), LangArg::Rust, Some("trainer")).unwrap();
+    let src = generate_with(
+        Path::new(TRAINER),
+        LangArg::Rust,
+        LayoutArg::ColumnMajor,
+        Some("trainer"),
+    )
+    .unwrap();
     let checked_in = std::fs::read_to_string("src/analysis/codegen/generated/trainer.rs").unwrap();
     assert!(
         src == checked_in,
         "src/analysis/codegen/generated/trainer.rs is stale: regenerate it with \
-         `flightlin codegen aircraft/trainer.toml --lang rust --name trainer`"
+         `flightlin codegen aircraft/trainer.toml --lang rust --name trainer --layout column-major`"
     );
     // and twice in a row the same C
     let c1 = generate(Path::new(TRAINER), LangArg::C, Some("trainer")).unwrap();

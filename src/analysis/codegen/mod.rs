@@ -186,8 +186,23 @@ pub fn domain_codes(m: &TracedModel) -> Vec<(i32, String)> {
     v
 }
 
-fn header(out: &mut String, lang: Lang, name: &str, m: &TracedModel, p: &Provenance, temps: usize) {
-    let lines = header_lines(lang, name, m, p, temps);
+fn header(
+    out: &mut String,
+    lang: Lang,
+    layout: Layout,
+    name: &str,
+    m: &TracedModel,
+    p: &Provenance,
+    temps: usize,
+) {
+    let mut lines = header_lines(lang, name, m, p, temps);
+    if layout == Layout::ColumnMajor {
+        for l in &mut lines {
+            *l = l
+                .replace("Matrices row-major:", "Matrices column-major:")
+                .replace("M[9*i + j] = dF_i/dxdot_j.", "M[i + 9*j] = dF_i/dxdot_j.");
+        }
+    }
     match lang {
         Lang::C => {
             out.push_str("/*\n");
@@ -298,14 +313,45 @@ struct Func<'a> {
     outputs: Vec<(&'static str, &'static str, &'a [NodeId])>,
 }
 
-fn function(out: &mut String, lang: Lang, name: &str, m: &TracedModel, f: &Func) -> usize {
+/// The order of a generated matrix's entries in its array.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Layout {
+    /// `M[n*i + j]` is row `i`, column `j` (C's and the command's default).
+    #[default]
+    RowMajor,
+    /// `M[i + r*j]` (`r` rows): nalgebra's storage, so that a Rust caller
+    /// builds its matrices by a plain copy (`SMatrix::from_column_slice`).
+    ColumnMajor,
+}
+
+/// Rows of an output: 6 for the actions, else 9.
+fn rows_of(array: &str) -> usize {
+    if array == "FM" || array == "J" {
+        6
+    } else {
+        9
+    }
+}
+
+fn function(
+    out: &mut String,
+    lang: Lang,
+    layout: Layout,
+    name: &str,
+    m: &TracedModel,
+    f: &Func,
+) -> usize {
     let pr = Printer::new(&m.graph, &m.arguments, lang);
+    let doc = match layout {
+        Layout::RowMajor => f.doc.to_string(),
+        Layout::ColumnMajor => f.doc.replace("row-major", "column-major"),
+    };
     let roots: Vec<NodeId> = f.outputs.iter().flat_map(|o| o.2.iter().copied()).collect();
     let prog = pr.program(&roots);
     match lang {
         Lang::C => {
             let outs: Vec<String> = f.outputs.iter().map(|o| c_array(o.0, o.2.len())).collect();
-            let _ = writeln!(out, "\n/* {} */", f.doc);
+            let _ = writeln!(out, "\n/* {doc} */");
             let _ = writeln!(
                 out,
                 "int {name}_{}(const double xdot[9], const double x[9], const double u[4], double rho,\n    {})\n{{",
@@ -320,7 +366,7 @@ fn function(out: &mut String, lang: Lang, name: &str, m: &TracedModel, f: &Func)
                 .iter()
                 .map(|o| format!("{}: &mut [f64; {}]", o.1, o.2.len()))
                 .collect();
-            let _ = writeln!(out, "\n/// {}", f.doc);
+            let _ = writeln!(out, "\n/// {doc}");
             out.push_str("#[rustfmt::skip]\n#[allow(clippy::too_many_arguments)]\n");
             let _ = writeln!(
                 out,
@@ -339,8 +385,14 @@ fn function(out: &mut String, lang: Lang, name: &str, m: &TracedModel, f: &Func)
             Lang::C => cn,
             Lang::Rust => rn,
         };
+        let rows = rows_of(cn);
+        let cols = r.len() / rows;
         for (i, id) in r.iter().enumerate() {
-            let _ = writeln!(out, "    {arr}[{i}] = {};", pr.bare(*id));
+            let k = match layout {
+                Layout::RowMajor => i,
+                Layout::ColumnMajor => (i % cols) * rows + i / cols,
+            };
+            let _ = writeln!(out, "    {arr}[{k}] = {};", pr.bare(*id));
         }
     }
     match lang {
@@ -461,6 +513,17 @@ fn domain_function(out: &mut String, lang: Lang, name: &str, m: &TracedModel) {
 /// [`Error::InvalidParameter`] for a bad `name`, or a domain bound of the
 /// model that depends on `x'` (which `NAME_domain(x, u, rho)` cannot see).
 pub fn emit(m: &TracedModel, lang: Lang, name: &str, p: &Provenance) -> Result<String> {
+    emit_with(m, lang, Layout::RowMajor, name, p)
+}
+
+/// [`emit`] with the matrices' entries in `layout` order.
+pub fn emit_with(
+    m: &TracedModel,
+    lang: Lang,
+    layout: Layout,
+    name: &str,
+    p: &Provenance,
+) -> Result<String> {
     check_name(name)?;
     if let Some(b) = m.domain.iter().find(|b| depends_on_xdot(m, b.quantity)) {
         return Err(Error::InvalidParameter {
@@ -515,14 +578,14 @@ pub fn emit(m: &TracedModel, lang: Lang, name: &str, p: &Provenance) -> Result<S
     let mut body = String::new();
     let mut temps = 0;
     for f in &funcs {
-        let t = function(&mut body, lang, name, m, f);
+        let t = function(&mut body, lang, layout, name, m, f);
         if f.name == "state_space" {
             temps = t;
         }
     }
     domain_function(&mut body, lang, name, m);
     let mut out = String::new();
-    header(&mut out, lang, name, m, p, temps);
+    header(&mut out, lang, layout, name, m, p, temps);
     match lang {
         Lang::C => out.push_str("\n#include <math.h>\n"),
         Lang::Rust => out.push_str(

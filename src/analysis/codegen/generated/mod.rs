@@ -2,7 +2,8 @@
 //! crate runs on one ([`GeneratedModel`]).
 //!
 //! [`trainer`] is `flightlin codegen aircraft/trainer.toml --lang rust
-//! --name trainer`, the benchmark's aircraft; a test regenerates it and
+//! --name trainer --layout column-major` (nalgebra's storage order, so
+//! that the matrices are built by a plain copy), the benchmark's aircraft; a test regenerates it and
 //! compares the bytes (a build script cannot run the crate's own tracer).
 //! A model of your own: generate its module with
 //! [`crate::analysis::codegen::emit`] (after
@@ -28,10 +29,11 @@ use nalgebra::{SMatrix, SVector, Vector3};
 /// `NAME::residual`: `F(x', x, u; rho)` into the last argument; 0 or 1 (not
 /// finite).
 pub type ResidualFn = fn(&[f64; 9], &[f64; 9], &[f64; 4], f64, &mut [f64; 9]) -> i32;
-/// `NAME::jacobians`: `M`, `K`, `U` (row-major) at `(x', x, u; rho)`.
+/// `NAME::jacobians`: `M`, `K`, `U` (column-major, as the checked-in
+/// modules are generated) at `(x', x, u; rho)`.
 pub type JacobiansFn =
     fn(&[f64; 9], &[f64; 9], &[f64; 4], f64, &mut [f64; 81], &mut [f64; 81], &mut [f64; 36]) -> i32;
-/// `NAME::state_space`: `M`, `K`, `U`, `A`, `B` (row-major).
+/// `NAME::state_space`: `M`, `K`, `U`, `A`, `B` (column-major).
 pub type StateSpaceFn = fn(
     &[f64; 9],
     &[f64; 9],
@@ -51,7 +53,7 @@ pub type DomainFn = fn(&[f64; 9], &[f64; 4], f64) -> i32;
 /// Y, Z, L, M, N)` alone (N, N m, body axes at G, (2.35)).
 pub type ActionsFn = fn(&[f64; 9], &[f64; 9], &[f64; 4], f64, &mut [f64; 6]) -> i32;
 /// `NAME::actions_jacobian`: the actions and their Jacobian (6 x 14,
-/// row-major, columns `U, V, W, p, q, r, U', V', W', dT, de, da, dr, rho`).
+/// column-major, columns `U, V, W, p, q, r, U', V', W', dT, de, da, dr, rho`).
 pub type ActionsJacobianFn =
     fn(&[f64; 9], &[f64; 9], &[f64; 4], f64, &mut [f64; 6], &mut [f64; 84]) -> i32;
 
@@ -132,9 +134,9 @@ impl GeneratedModel {
         let (mut m, mut k, mut uu) = ([0.0; 81], [0.0; 81], [0.0; 36]);
         let bad = (self.functions.jacobians)(xdot, x, u, self.rho, &mut m, &mut k, &mut uu);
         (
-            SMatrix::from_row_slice(&m),
-            SMatrix::from_row_slice(&k),
-            SMatrix::from_row_slice(&uu),
+            SMatrix::from_column_slice(&m),
+            SMatrix::from_column_slice(&k),
+            SMatrix::from_column_slice(&uu),
             bad == 0,
         )
     }
@@ -161,11 +163,11 @@ impl GeneratedModel {
         let lin = Linearization {
             states: state::NAMES,
             inputs: input::NAMES,
-            m: SMatrix::from_row_slice(&m),
-            k: SMatrix::from_row_slice(&k),
-            u: SMatrix::from_row_slice(&uu),
-            a: SMatrix::from_row_slice(&a),
-            b: SMatrix::from_row_slice(&b),
+            m: SMatrix::from_column_slice(&m),
+            k: SMatrix::from_column_slice(&k),
+            u: SMatrix::from_column_slice(&uu),
+            a: SMatrix::from_column_slice(&a),
+            b: SMatrix::from_column_slice(&b),
         };
         if bad != 0 {
             return Err(self.explain(&x, &u, &lin));
@@ -311,7 +313,7 @@ impl<C> AeroModel for GeneratedAero<C> {
         let out: [D; 6] = std::array::from_fn(|i| {
             let mut s: D = lift(a0[i]);
             for k in 0..14 {
-                let c = j[i * 14 + k];
+                let c = j[k * 6 + i];
                 if c != 0.0 {
                     s += d[k] * c;
                 }
