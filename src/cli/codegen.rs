@@ -1,7 +1,9 @@
 //! `flightlin codegen`: an aircraft file traced and printed as C99 or Rust
 //! ([`crate::analysis::codegen`]).
 
-use crate::analysis::codegen::{check_name, emit_with, trace_aircraft, Lang, Layout, Provenance};
+use crate::analysis::codegen::{
+    check_name, emit_rust_split, emit_with, trace_aircraft, Lang, Layout, Provenance, TracedModel,
+};
 use crate::error::{Error, Result};
 use clap::{Args, ValueEnum};
 use std::path::{Path, PathBuf};
@@ -37,6 +39,11 @@ pub struct CodegenArgs {
     /// (`M[9*i + j]`) or `column-major` (`M[i + 9*j]`, nalgebra's storage).
     #[arg(long, value_enum, default_value_t = LayoutArg::RowMajor)]
     pub layout: LayoutArg,
+    /// Rust only: the module as a directory, one file per function
+    /// (`mod.rs`, `residual.rs`, ...), written into the directory `--out`
+    /// (created if missing); prints the files' paths.
+    #[arg(long)]
+    pub split: bool,
 }
 
 /// The matrix layout of `flightlin codegen`.
@@ -83,6 +90,35 @@ pub fn generate_with(
     layout: LayoutArg,
     name: Option<&str>,
 ) -> Result<String> {
+    let (traced, layout, name, p) = prepare(file, lang, layout, name, false)?;
+    let lang = match lang {
+        LangArg::C => Lang::C,
+        LangArg::Rust => Lang::Rust,
+    };
+    emit_with(&traced, lang, layout, &name, &p)
+}
+
+/// The Rust module for `file` split into one file per function, as
+/// `flightlin codegen FILE --lang rust --split --out DIR` writes it: `(file
+/// name, source)` pairs, `mod.rs` first.
+pub fn generate_split(
+    file: &Path,
+    layout: LayoutArg,
+    name: Option<&str>,
+) -> Result<Vec<(String, String)>> {
+    let (traced, layout, name, p) = prepare(file, LangArg::Rust, layout, name, true)?;
+    emit_rust_split(&traced, layout, &name, &p)
+}
+
+/// The traced aircraft of `file`, the layout, the module name and the
+/// provenance of the command with these options.
+fn prepare(
+    file: &Path,
+    lang: LangArg,
+    layout: LayoutArg,
+    name: Option<&str>,
+    split: bool,
+) -> Result<(TracedModel, Layout, String, Provenance)> {
     if let Some(n) = name {
         check_name(n)?;
     }
@@ -105,9 +141,9 @@ pub fn generate_with(
         Some(n) => n.to_string(),
         None => identifier_of(&aircraft),
     };
-    let (lang, lang_name) = match lang {
-        LangArg::C => (Lang::C, "c"),
-        LangArg::Rust => (Lang::Rust, "rust"),
+    let lang_name = match lang {
+        LangArg::C => "c",
+        LangArg::Rust => "rust",
     };
     let shown = file.display().to_string();
     let p = Provenance {
@@ -115,27 +151,51 @@ pub fn generate_with(
         file: shown.clone(),
         sha256: crate::analysis::codegen::sha256_hex(&bytes),
         command: format!(
-            "flightlin codegen {shown} --lang {lang_name} --name {name}{}",
+            "flightlin codegen {shown} --lang {lang_name} --name {name}{}{}",
             match layout {
                 LayoutArg::RowMajor => "",
                 LayoutArg::ColumnMajor => " --layout column-major",
-            }
+            },
+            if split { " --split" } else { "" }
         ),
     };
     let layout = match layout {
         LayoutArg::RowMajor => Layout::RowMajor,
         LayoutArg::ColumnMajor => Layout::ColumnMajor,
     };
-    emit_with(&traced, lang, layout, &name, &p)
+    Ok((traced, layout, name, p))
 }
 
 /// Run `flightlin codegen`.
 pub fn codegen_cmd(a: &CodegenArgs) -> Result<String> {
+    if a.split {
+        let dir = match (&a.out, a.lang) {
+            (Some(d), LangArg::Rust) => d,
+            _ => {
+                return Err(Error::InvalidParameter {
+                    field: "--split".into(),
+                    reason: "writes a Rust module directory: give --lang rust and --out DIR".into(),
+                })
+            }
+        };
+        let files = generate_split(&a.file, a.layout, a.name.as_deref())?;
+        std::fs::create_dir_all(dir).map_err(|e| Error::File {
+            path: dir.display().to_string(),
+            reason: format!("cannot create the directory: {e}"),
+        })?;
+        let mut shown = String::new();
+        for (name, src) in files {
+            let path = dir.join(name);
+            crate::io::write_atomically(&path, src.as_bytes(), "file")?;
+            shown.push_str(&format!("{}\n", path.display()));
+        }
+        return Ok(shown);
+    }
     let src = generate_with(&a.file, a.lang, a.layout, a.name.as_deref())?;
     match &a.out {
         None => Ok(src),
         Some(p) => {
-            crate::io::write_atomically(p, src.as_bytes())?;
+            crate::io::write_atomically(p, src.as_bytes(), "file")?;
             Ok(format!("{}\n", p.display()))
         }
     }

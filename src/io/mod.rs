@@ -18,25 +18,45 @@ pub mod verify;
 use crate::error::{Error, Result};
 use std::path::Path;
 
-/// Write `bytes` to `path` through a temporary file beside it, renamed over
-/// it: a failed or interrupted write leaves the old file (or none), never
-/// half a file. [`Error::File`] naming the path on failure.
-pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
+/// Write `bytes` to `path` through a temporary file beside it (created new,
+/// named by the process and a counter, synced), renamed over it: a failed or
+/// interrupted write leaves the old file (or none), never half a file, and
+/// the temporary file is removed. [`Error::File`] naming the path on
+/// failure; `what` names the file in the message ("cannot write the
+/// {what}: ...").
+pub fn write_atomically(path: &Path, bytes: &[u8], what: &str) -> Result<()> {
+    use std::io::Write;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    static COUNTER: AtomicUsize = AtomicUsize::new(0);
+    let err = |reason: String| Error::File {
+        path: path.display().to_string(),
+        reason,
+    };
     let name = path
         .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
-    let written = std::fs::write(&tmp, bytes).and_then(|_| std::fs::rename(&tmp, path));
-    written.map_err(|e| {
+        .ok_or_else(|| err(format!("the {what} path has no file name")))?;
+    let dir = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    let tmp = dir.join(format!(
+        ".{}.{}-{}.tmp",
+        name.to_string_lossy(),
+        std::process::id(),
+        COUNTER.fetch_add(1, Ordering::Relaxed)
+    ));
+    let write = || -> std::io::Result<()> {
+        let mut f = std::fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+        drop(f);
+        std::fs::rename(&tmp, path)
+    };
+    write().map_err(|e| {
         let _ = std::fs::remove_file(&tmp);
-        Error::File {
-            path: path.display().to_string(),
-            reason: format!("cannot write the file: {e}"),
-        }
+        err(format!("cannot write the {what}: {e}"))
     })
 }

@@ -9,7 +9,7 @@ use flightlin::analysis::codegen::generated::{trainer_model, GeneratedModel};
 use flightlin::analysis::linearize::{jacobians, linearize_aircraft, ImplicitSystem};
 use flightlin::analysis::trim::{trim, FlightCondition, TrimOptions};
 use flightlin::buildup::{load, BuildUp, NonlinearAircraft};
-use flightlin::cli::codegen::{generate, generate_with, LangArg, LayoutArg};
+use flightlin::cli::codegen::{generate, generate_split, generate_with, LangArg, LayoutArg};
 use flightlin::model::equations::residual;
 use nalgebra::{SMatrix, SVector};
 use std::path::{Path, PathBuf};
@@ -177,19 +177,38 @@ fn the_generated_model_as_an_implicit_system_has_the_generic_jacobians() {
 
 #[test]
 fn regenerating_the_trainer_gives_the_same_bytes() {
-    let src = generate_with(
+    const DIR: &str = "src/analysis/codegen/generated/trainer";
+    let files =
+        generate_split(Path::new(TRAINER), LayoutArg::ColumnMajor, Some("trainer")).unwrap();
+    let stale = format!(
+        "{DIR}/ is stale: regenerate it with `flightlin codegen aircraft/trainer.toml --lang rust \
+         --name trainer --layout column-major --split --out {DIR}`"
+    );
+    for (name, src) in &files {
+        let checked_in = std::fs::read_to_string(format!("{DIR}/{name}")).unwrap_or_default();
+        assert!(*src == checked_in, "{name}: {stale}");
+    }
+    // nothing else in the directory
+    let mut names: Vec<String> = std::fs::read_dir(DIR)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    let mut want: Vec<String> = files.iter().map(|f| f.0.clone()).collect();
+    want.sort();
+    assert_eq!(names, want, "{stale}");
+    // the split module has the single file's functions, byte for byte
+    let single = generate_with(
         Path::new(TRAINER),
         LangArg::Rust,
         LayoutArg::ColumnMajor,
         Some("trainer"),
     )
     .unwrap();
-    let checked_in = std::fs::read_to_string("src/analysis/codegen/generated/trainer.rs").unwrap();
-    assert!(
-        src == checked_in,
-        "src/analysis/codegen/generated/trainer.rs is stale: regenerate it with \
-         `flightlin codegen aircraft/trainer.toml --lang rust --name trainer --layout column-major`"
-    );
+    for (name, src) in &files[1..] {
+        let body = &src[src.find("\n\n").unwrap()..];
+        assert!(single.contains(body), "{name}");
+    }
     // and twice in a row the same C
     let c1 = generate(Path::new(TRAINER), LangArg::C, Some("trainer")).unwrap();
     let c2 = generate(Path::new(TRAINER), LangArg::C, Some("trainer")).unwrap();
@@ -368,7 +387,7 @@ fn domain_codes_of_the_generated_trainer() {
     let sideways = [0.0, 30.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
     assert_eq!(trainer::domain(&sideways, &u, 1.1), 4);
     // and the header lists exactly these codes
-    let src = std::fs::read_to_string("src/analysis/codegen/generated/trainer.rs").unwrap();
+    let src = std::fs::read_to_string("src/analysis/codegen/generated/trainer/mod.rs").unwrap();
     for code in [
         "//!   0  inside",
         "//!   1  ",
@@ -402,6 +421,10 @@ fn codegen_bad_inputs() {
         e.contains("c") && e.contains("rust") && e.contains("fortran"),
         "{e}"
     );
+    // --split is for a Rust module directory
+    let o = flightlin(&["codegen", TRAINER, "--split"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--split"));
     // an unreadable aircraft: the same error as linearize
     let missing = "no/such/aircraft.toml";
     let a = flightlin(&["codegen", missing]);

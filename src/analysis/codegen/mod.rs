@@ -458,46 +458,33 @@ fn domain_function(out: &mut String, lang: Lang, name: &str, m: &TracedModel) {
     for l in &prog.lines {
         let _ = writeln!(out, "    {l}");
     }
-    let mut code = 3;
-    for b in &m.domain {
+    // the condition of each code from 3 on, in the order of `domain_codes`
+    let bounds = m.domain.iter().map(|b| {
         let q = pr.operand(b.quantity);
         let (lo, hi) = (literal(b.lower), literal(b.upper));
-        let mut conds = Vec::new();
         match (b.lower > f64::NEG_INFINITY, b.upper < f64::INFINITY, lang) {
-            (true, true, Lang::Rust) => conds.push(format!("({lo}..={hi}).contains(&{q})")),
-            (true, true, Lang::C) => conds.push(format!("{q} >= {lo} && {q} <= {hi}")),
-            (true, false, _) => conds.push(format!("{q} >= {lo}")),
-            (false, true, _) => conds.push(format!("{q} <= {hi}")),
-            (false, false, Lang::C) => conds.push(format!("!isnan({q})")),
-            (false, false, Lang::Rust) => conds.push(format!("!f64::is_nan({q})")),
+            (true, true, Lang::Rust) => format!("({lo}..={hi}).contains(&{q})"),
+            (true, true, Lang::C) => format!("{q} >= {lo} && {q} <= {hi}"),
+            (true, false, _) => format!("{q} >= {lo}"),
+            (false, true, _) => format!("{q} <= {hi}"),
+            (false, false, Lang::C) => format!("!isnan({q})"),
+            (false, false, Lang::Rust) => format!("!f64::is_nan({q})"),
         }
-        let c = conds.join(" && ");
-        match lang {
-            Lang::C => {
-                let _ = writeln!(out, "    if (!({c})) return {code};");
-            }
-            Lang::Rust => {
-                let _ = writeln!(out, "    if !({c}) {{ return {code}; }}");
-            }
-        }
-        code += 1;
-    }
-    for a in &m.assumptions {
-        let c = format!(
+    });
+    let assumed = m.assumptions.iter().map(|a| {
+        format!(
             "{} {} {}",
             pr.operand(a.lhs),
             a.op.symbol(),
             pr.operand(a.rhs)
-        );
-        match lang {
-            Lang::C => {
-                let _ = writeln!(out, "    if (!({c})) return {code};");
-            }
-            Lang::Rust => {
-                let _ = writeln!(out, "    if !({c}) {{ return {code}; }}");
-            }
-        }
-        code += 1;
+        )
+    });
+    for (k, c) in bounds.chain(assumed).enumerate() {
+        let code = k + 3;
+        let _ = match lang {
+            Lang::C => writeln!(out, "    if (!({c})) return {code};"),
+            Lang::Rust => writeln!(out, "    if !({c}) {{ return {code}; }}"),
+        };
     }
     match lang {
         Lang::C => out.push_str("    return 0;\n}\n"),
@@ -516,14 +503,13 @@ pub fn emit(m: &TracedModel, lang: Lang, name: &str, p: &Provenance) -> Result<S
     emit_with(m, lang, Layout::RowMajor, name, p)
 }
 
-/// [`emit`] with the matrices' entries in `layout` order.
-pub fn emit_with(
+fn emit_parts<'a>(
     m: &TracedModel,
     lang: Lang,
     layout: Layout,
     name: &str,
     p: &Provenance,
-) -> Result<String> {
+) -> Result<Emitted<'a>> {
     check_name(name)?;
     if let Some(b) = m.domain.iter().find(|b| depends_on_xdot(m, b.quantity)) {
         return Err(Error::InvalidParameter {
@@ -575,27 +561,91 @@ pub fn emit_with(
             ],
         },
     ];
-    let mut body = String::new();
+    let mut bodies: Vec<(&str, String)> = Vec::new();
     let mut temps = 0;
     for f in &funcs {
+        let mut body = String::new();
         let t = function(&mut body, lang, layout, name, m, f);
         if f.name == "state_space" {
             temps = t;
         }
+        bodies.push((f.name, body));
     }
+    let mut body = String::new();
     domain_function(&mut body, lang, name, m);
-    let mut out = String::new();
-    header(&mut out, lang, layout, name, m, p, temps);
+    bodies.push(("domain", body));
+    let mut top = String::new();
+    header(&mut top, lang, layout, name, m, p, temps);
     match lang {
-        Lang::C => out.push_str("\n#include <math.h>\n"),
-        Lang::Rust => out.push_str(
-            "\n#![forbid(unsafe_code)]\n\
-             // Generated straight-line code: long functions of temporaries, exact literals.\n\
-             #![allow(clippy::approx_constant, clippy::excessive_precision, clippy::too_many_lines)]\n\
-             #![allow(clippy::neg_multiply, clippy::nonminimal_bool, clippy::neg_cmp_op_on_partial_ord)]\n\
-             #![allow(clippy::too_many_arguments, clippy::unreadable_literal)]\n",
-        ),
+        Lang::C => top.push_str("\n#include <math.h>\n"),
+        Lang::Rust => top.push_str(RUST_ATTRIBUTES),
     }
-    out.push_str(&body);
+    Ok(Emitted { top, bodies })
+}
+
+/// The inner attributes of a generated Rust module (inherited by its
+/// submodules when it is split).
+const RUST_ATTRIBUTES: &str = "\n#![forbid(unsafe_code)]\n\
+     // Generated straight-line code: long functions of temporaries, exact literals.\n\
+     #![allow(clippy::approx_constant, clippy::excessive_precision, clippy::too_many_lines)]\n\
+     #![allow(clippy::neg_multiply, clippy::nonminimal_bool, clippy::neg_cmp_op_on_partial_ord)]\n\
+     #![allow(clippy::too_many_arguments, clippy::unreadable_literal)]\n";
+
+/// A generated file before it is put together: the header (and includes
+/// or attributes), and each function's source by name.
+struct Emitted<'a> {
+    top: String,
+    bodies: Vec<(&'a str, String)>,
+}
+
+/// The generated source of the traced model `m` in `lang`, its functions
+/// prefixed (C) or its module (Rust) named `name` (a C identifier,
+/// [`check_name`]), with the matrices in `layout` order. Deterministic: the
+/// same model and provenance give the same bytes.
+///
+/// Errors as [`emit`].
+pub fn emit_with(
+    m: &TracedModel,
+    lang: Lang,
+    layout: Layout,
+    name: &str,
+    p: &Provenance,
+) -> Result<String> {
+    let e = emit_parts(m, lang, layout, name, p)?;
+    let mut out = e.top;
+    for (_, b) in &e.bodies {
+        out.push_str(b);
+    }
     Ok(out)
+}
+
+/// The Rust module of [`emit_with`] split into one file per function, for
+/// a module directory: `("mod.rs", header and attributes, declaring the
+/// submodules and re-exporting their functions)`, then `("residual.rs",
+/// ...)` and so on, each file one function. The same functions at the same
+/// paths (`NAME::residual`, ...) as the single file.
+pub fn emit_rust_split(
+    m: &TracedModel,
+    layout: Layout,
+    name: &str,
+    p: &Provenance,
+) -> Result<Vec<(String, String)>> {
+    let e = emit_parts(m, Lang::Rust, layout, name, p)?;
+    let mut top = e.top;
+    top.push('\n');
+    for (f, _) in &e.bodies {
+        let _ = writeln!(top, "#[rustfmt::skip]\nmod {f};\npub use {f}::{f};");
+    }
+    let mut files = vec![("mod.rs".to_string(), top)];
+    for (f, b) in e.bodies {
+        let mut src = format!(
+            "//! Generated by flightlin {} with `{}`: `{name}::{f}`, one function of the\n\
+             //! module `{name}` (its header, in `mod.rs`, describes it). Do not edit: regenerate.\n",
+            env!("CARGO_PKG_VERSION"),
+            p.command
+        );
+        src.push_str(&b);
+        files.push((format!("{f}.rs"), src));
+    }
+    Ok(files)
 }

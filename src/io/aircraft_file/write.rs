@@ -128,7 +128,7 @@ pub fn save(ac: &DerivativeAircraft, path: impl AsRef<Path>) -> Result<()> {
         Ok(FileFormat::Json) => to_json_string(ac),
         _ => to_toml_string(ac),
     };
-    crate::io::write_atomically(path, text.as_bytes())
+    crate::io::write_atomically(path, text.as_bytes(), "file")
 }
 
 #[cfg(test)]

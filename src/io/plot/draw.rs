@@ -8,7 +8,6 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::OnceLock;
 
 /// Width of every plot (pixels).
@@ -124,7 +123,7 @@ pub(super) fn render<F: Figure>(path: &Path, fig: &F) -> Result<PathBuf> {
             encode_png(&buf).map_err(fail)?
         }
     };
-    write_atomically(&target, &bytes)?;
+    crate::io::write_atomically(&target, &bytes, "plot")?;
     Ok(target)
 }
 
@@ -139,44 +138,6 @@ fn encode_png(rgb: &[u8]) -> std::result::Result<Vec<u8>, String> {
         w.finish().ctx()?;
     }
     Ok(out)
-}
-
-/// Write `bytes` to a temporary file beside `target`, then rename it onto
-/// `target`; on any failure remove the temporary file.
-fn write_atomically(target: &Path, bytes: &[u8]) -> Result<()> {
-    use std::io::Write;
-    static COUNTER: AtomicUsize = AtomicUsize::new(0);
-    let err = |reason: String| Error::File {
-        path: target.display().to_string(),
-        reason,
-    };
-    let name = target
-        .file_name()
-        .ok_or_else(|| err("the plot path has no file name".into()))?;
-    let dir = match target.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
-    };
-    let tmp = dir.join(format!(
-        ".{}.{}-{}.tmp",
-        name.to_string_lossy(),
-        std::process::id(),
-        COUNTER.fetch_add(1, Ordering::Relaxed)
-    ));
-    let write = || -> std::io::Result<()> {
-        let mut f = std::fs::OpenOptions::new()
-            .write(true)
-            .create_new(true)
-            .open(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        drop(f);
-        std::fs::rename(&tmp, target)
-    };
-    write().map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        err(format!("cannot write the plot: {e}"))
-    })
 }
 
 // ---------------------------------------------------------------------------

@@ -2,8 +2,10 @@
 //! crate runs on one ([`GeneratedModel`]).
 //!
 //! [`trainer`] is `flightlin codegen aircraft/trainer.toml --lang rust
-//! --name trainer --layout column-major` (nalgebra's storage order, so
-//! that the matrices are built by a plain copy), the benchmark's aircraft; a test regenerates it and
+//! --name trainer --layout column-major --split --out
+//! src/analysis/codegen/generated/trainer` (nalgebra's storage order, so
+//! that the matrices are built by a plain copy; one file per function),
+//! the benchmark's aircraft; a test regenerates it and
 //! compares the bytes (a build script cannot run the crate's own tracer).
 //! A model of your own: generate its module with
 //! [`crate::analysis::codegen::emit`] (after
