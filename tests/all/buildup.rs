@@ -320,6 +320,15 @@ fn check_jacobian(m: &BuildUp, x: &SVector<f64, 14>) -> std::result::Result<(), 
             // difference of one side, and the two sides must differ by more
             // than their error (a kink, not an inaccurate derivative).
             let (fp2, fm2) = (at(2.0)[i], at(-2.0)[i]);
+            // Richardson's extrapolation of the central difference (error
+            // O(h^4)): a smooth but strongly curved output, such as the
+            // thrust's density power (rho / 1.225)^n, leaves the plain central
+            // difference a truncation error h^2 f''' / 6 above the bound
+            let d2 = (fp2 - fm2) / (4.0 * h);
+            let richardson = (4.0 * d[i] - d2) / 3.0;
+            if (richardson - j[(i, k)]).abs() <= 1e-6 * scale {
+                continue;
+            }
             let forward = (-3.0 * f0[i] + 4.0 * fp[i] - fp2) / (2.0 * h);
             let backward = (3.0 * f0[i] - 4.0 * fm[i] + fm2) / (2.0 * h);
             let kink = (forward - backward).abs() > 2e-6 * scale;
