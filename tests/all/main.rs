@@ -45,5 +45,6 @@ mod table_trace;
 mod text_views;
 mod transfer;
 mod trim;
+mod trim_kernels;
 mod verify;
 mod verify_exact;

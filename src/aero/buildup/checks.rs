@@ -62,6 +62,15 @@ pub trait ModelChecks {
         let _ = air;
         Vec::new()
     }
+
+    /// Generated trim equations of the whole aircraft, in the unknowns of
+    /// a trim ([`TrimKernels`]), which the trim uses instead of dual
+    /// numbers over the generic model when the aircraft's mass properties
+    /// and gravity are those the kernels were generated for. None by
+    /// default.
+    fn trim_kernels(&self) -> Option<&TrimKernels> {
+        None
+    }
 }
 
 impl<T: ModelChecks> ModelChecks for &T {
@@ -77,6 +86,50 @@ impl<T: ModelChecks> ModelChecks for &T {
     fn traced_domain(&self, air: &AirData<Sym>) -> Vec<TracedBound> {
         (**self).traced_domain(air)
     }
+    fn trim_kernels(&self) -> Option<&TrimKernels> {
+        (**self).trim_kernels()
+    }
+}
+
+/// `NAME::trim_level`: the scaled level-trim equations `(U', W', q')` in
+/// m/s^2, m/s^2 and rad/s^2, at the unknowns `z = (alpha, de, dT)` (rad,
+/// rad, throttle) and the parameters `p = (V, gamma, rho)` (m/s, rad,
+/// kg/m^3), into the third argument; 0, or 1 if a result is not finite.
+pub type TrimLevelFn = fn(&[f64; 3], &[f64; 3], &mut [f64; 3]) -> i32;
+/// `NAME::trim_level_jacobian`: [`TrimLevelFn`] and its Jacobian in `z`
+/// (3 x 3, column-major).
+pub type TrimLevelJacobianFn = fn(&[f64; 3], &[f64; 3], &mut [f64; 3], &mut [f64; 9]) -> i32;
+/// `NAME::trim_turn`: the six scaled accelerations `(U', V', W', p', q',
+/// r')` of a steady coordinated turn in reduced form (bank and pitch from
+/// the zero-lateral-load and climb-rate constraints in closed form) at `z
+/// = (alpha, beta, dT, de, da, dr)` and `p = (V, gamma, rho, psi')` (m/s,
+/// rad, kg/m^3, rad/s); 0, or 1 if a result is not finite.
+pub type TrimTurnFn = fn(&[f64; 6], &[f64; 4], &mut [f64; 6]) -> i32;
+/// `NAME::trim_turn_jacobian`: [`TrimTurnFn`] and its Jacobian in `z` (6 x
+/// 6, column-major).
+pub type TrimTurnJacobianFn = fn(&[f64; 6], &[f64; 4], &mut [f64; 6], &mut [f64; 36]) -> i32;
+
+/// Generated trim equations of one aircraft (`flightlin codegen`: the
+/// trim's own generic equations, (2.36a-f) scaled to accelerations with
+/// the level and turn constraints, traced in the trim's unknowns), and the
+/// mass properties and gravity they were generated with: the trim uses
+/// them only for an aircraft with exactly these (a changed mass falls back
+/// to dual numbers over the generic model).
+#[derive(Debug, Clone, Copy)]
+pub struct TrimKernels {
+    /// Mass properties the kernels were generated with (kg, kg m^2).
+    pub mass: crate::model::rigid_body::MassProperties,
+    /// Gravity the kernels were generated with (m/s^2).
+    pub g: f64,
+    /// Straight flight (level or at a flight-path angle): `U' = W' = q' =
+    /// 0` in `(alpha, de, dT)`, wings level, no sideslip.
+    pub level: TrimLevelFn,
+    /// [`TrimKernels::level`] with its Jacobian.
+    pub level_jacobian: TrimLevelJacobianFn,
+    /// The reduced coordinated turn of given rate.
+    pub turn: TrimTurnFn,
+    /// [`TrimKernels::turn`] with its Jacobian.
+    pub turn_jacobian: TrimTurnJacobianFn,
 }
 
 /// The lowest airspeed (m/s) at which the build-up's air data are used:

@@ -244,10 +244,14 @@ fn header_lines(
             env!("CARGO_PKG_VERSION"),
             p.command
         ),
-        format!("Aircraft `{}` from {} (SHA-256 {}).", p.aircraft, p.file, p.sha256),
+        format!(
+            "Aircraft `{}` from {} (SHA-256 {}).",
+            p.aircraft, p.file, p.sha256
+        ),
         String::new(),
         "The rigid-aircraft residual F(x', x, u; rho) of (2.36a-i), traced from flightlin's".into(),
-        "generic model with this aircraft's numbers as constants, and its exact derivatives:".into(),
+        "generic model with this aircraft's numbers as constants, and its exact derivatives:"
+            .into(),
         format!(
             "  {}: F (9 rows: {})",
             fname("residual"),
@@ -266,8 +270,38 @@ fn header_lines(
             fname("actions"),
             fname("actions_jacobian")
         ),
-        "    their Jacobian (6x14, columns U, V, W, p, q, r, U', V', W', dT, de, da, dr, rho)".into(),
-        format!("  {}: 0 inside the model's domain, else a code below", fname("domain")),
+        "    their Jacobian (6x14, columns U, V, W, p, q, r, U', V', W', dT, de, da, dr, rho)"
+            .into(),
+        format!(
+            "  {}: 0 inside the model's domain, else a code below",
+            fname("domain")
+        ),
+    ];
+    match &m.trim {
+        Ok(_) => {
+            l.push(format!(
+                "  {}, {}: the level-trim equations (U', W', q') at",
+                fname("trim_level"),
+                fname("trim_level_jacobian")
+            ));
+            l.push(
+                "    z = (alpha, de, dT), p = (V, gamma, rho), and their Jacobian dr/dz (3x3)"
+                    .into(),
+            );
+            l.push(format!(
+                "  {}, {}: the coordinated-turn equations (U', V', W', p', q', r')",
+                fname("trim_turn"),
+                fname("trim_turn_jacobian")
+            ));
+            l.push("    at z = (alpha, beta, dT, de, da, dr), p = (V, gamma, rho, psi'), and dr/dz (6x6);".into());
+            l.push(
+                "    rows scaled to accelerations (forces / m, J^-1 moments), as flightlin's trim"
+                    .into(),
+            );
+        }
+        Err(why) => l.push(format!("  (no trim functions: {why})")),
+    }
+    l.extend([
         format!(
             "x = ({}) in m/s, rad/s, rad (body axes at the centre of gravity), xdot its derivative,",
             state::NAMES.join(", ")
@@ -295,7 +329,7 @@ fn header_lines(
         String::new(),
         format!("{} codes:", fname("domain")),
         "  0  inside".into(),
-    ];
+    ]);
     for (c, d) in domain_codes(m) {
         l.push(format!("  {c}  {d}"));
     }
@@ -306,11 +340,13 @@ fn c_array(name: &str, n: usize) -> String {
     format!("double {name}[{n}]")
 }
 
-/// One function: its name, output arrays (name, roots), as source.
+/// One function: its name, its outputs `(C name, Rust name, roots, rows)`
+/// (an output of `rows` rows and `roots.len() / rows` columns, printed in
+/// the layout's order), as source.
 struct Func<'a> {
     name: &'static str,
     doc: &'static str,
-    outputs: Vec<(&'static str, &'static str, &'a [NodeId])>,
+    outputs: Vec<(&'static str, &'static str, &'a [NodeId], usize)>,
 }
 
 /// The order of a generated matrix's entries in its array.
@@ -324,24 +360,51 @@ pub enum Layout {
     ColumnMajor,
 }
 
-/// Rows of an output: 6 for the actions, else 9.
-fn rows_of(array: &str) -> usize {
-    if array == "FM" || array == "J" {
-        6
-    } else {
-        9
-    }
+/// The inputs of a generated function: C parameter list, Rust parameter
+/// list, and the statement that marks them used.
+struct Inputs {
+    c: &'static str,
+    rust: &'static str,
+    c_used: &'static str,
+    rust_used: &'static str,
 }
 
+/// The inputs of the model's functions: `(xdot, x, u, rho)`.
+const MODEL_INPUTS: Inputs = Inputs {
+    c: "const double xdot[9], const double x[9], const double u[4], double rho",
+    rust: "xdot: &[f64; 9], x: &[f64; 9], u: &[f64; 4], rho: f64",
+    c_used: "(void)xdot; (void)x; (void)u; (void)rho;",
+    rust_used: "let _ = (xdot, x, u, rho);",
+};
+
+/// The inputs of the level trim kernel: `(z, p)`.
+const LEVEL_INPUTS: Inputs = Inputs {
+    c: "const double z[3], const double p[3]",
+    rust: "z: &[f64; 3], p: &[f64; 3]",
+    c_used: "(void)z; (void)p;",
+    rust_used: "let _ = (z, p);",
+};
+
+/// The inputs of the turn trim kernel: `(z, p)`.
+const TURN_INPUTS: Inputs = Inputs {
+    c: "const double z[6], const double p[4]",
+    rust: "z: &[f64; 6], p: &[f64; 4]",
+    c_used: "(void)z; (void)p;",
+    rust_used: "let _ = (z, p);",
+};
+
+#[allow(clippy::too_many_arguments)]
 fn function(
     out: &mut String,
     lang: Lang,
     layout: Layout,
     name: &str,
-    m: &TracedModel,
+    graph: &crate::model::symbolic::Graph,
+    args: &[Argument],
+    inputs: &Inputs,
     f: &Func,
 ) -> usize {
-    let pr = Printer::new(&m.graph, &m.arguments, lang);
+    let pr = Printer::new(graph, args, lang);
     let doc = match layout {
         Layout::RowMajor => f.doc.to_string(),
         Layout::ColumnMajor => f.doc.replace("row-major", "column-major"),
@@ -354,11 +417,12 @@ fn function(
             let _ = writeln!(out, "\n/* {doc} */");
             let _ = writeln!(
                 out,
-                "int {name}_{}(const double xdot[9], const double x[9], const double u[4], double rho,\n    {})\n{{",
+                "int {name}_{}({},\n    {})\n{{",
                 f.name,
+                inputs.c,
                 outs.join(", ")
             );
-            out.push_str("    (void)xdot; (void)x; (void)u; (void)rho;\n");
+            let _ = writeln!(out, "    {}", inputs.c_used);
         }
         Lang::Rust => {
             let outs: Vec<String> = f
@@ -370,22 +434,22 @@ fn function(
             out.push_str("#[rustfmt::skip]\n#[allow(clippy::too_many_arguments)]\n");
             let _ = writeln!(
                 out,
-                "pub fn {}(xdot: &[f64; 9], x: &[f64; 9], u: &[f64; 4], rho: f64, {}) -> i32 {{",
+                "pub fn {}({}, {}) -> i32 {{",
                 f.name,
+                inputs.rust,
                 outs.join(", ")
             );
-            out.push_str("    let _ = (xdot, x, u, rho);\n");
+            let _ = writeln!(out, "    {}", inputs.rust_used);
         }
     }
     for l in &prog.lines {
         let _ = writeln!(out, "    {l}");
     }
-    for (cn, rn, r) in &f.outputs {
+    for (cn, rn, r, rows) in &f.outputs {
         let arr = match lang {
             Lang::C => cn,
             Lang::Rust => rn,
         };
-        let rows = rows_of(cn);
         let cols = r.len() / rows;
         for (i, id) in r.iter().enumerate() {
             let k = match layout {
@@ -398,7 +462,7 @@ fn function(
     match lang {
         Lang::C => {
             out.push_str("    int bad = 0;\n");
-            for (cn, _, r) in &f.outputs {
+            for (cn, _, r, _) in &f.outputs {
                 let _ = writeln!(
                     out,
                     "    for (int i = 0; i < {}; ++i) bad |= !isfinite({cn}[i]);",
@@ -424,6 +488,73 @@ fn function(
         }
     }
     prog.temporaries
+}
+
+/// The four trim kernels of `t` (value and Jacobian of the level and the
+/// turn equations), each `(name, source)`.
+fn trim_functions(
+    lang: Lang,
+    layout: Layout,
+    name: &str,
+    t: &trace::TracedTrim,
+) -> Vec<(&'static str, String)> {
+    let funcs = [
+        (
+            &LEVEL_INPUTS,
+            Func {
+                name: "trim_level",
+                doc: "The level-trim equations (U', W' in m/s^2, q' in rad/s^2: (2.36a-f) scaled to accelerations, theta = alpha + gamma, wings level, no sideslip) at z = (alpha, de, dT), p = (V, gamma, rho).",
+                outputs: vec![("r", "r_out", &t.level[..], 3)],
+            },
+        ),
+        (
+            &LEVEL_INPUTS,
+            Func {
+                name: "trim_level_jacobian",
+                doc: "The level-trim equations and their Jacobian dr/dz, row-major 3 x 3.",
+                outputs: vec![
+                    ("r", "r_out", &t.level[..], 3),
+                    ("J", "j_out", &t.level_jacobian[..], 3),
+                ],
+            },
+        ),
+        (
+            &TURN_INPUTS,
+            Func {
+                name: "trim_turn",
+                doc: "The coordinated-turn equations (U', V', W' in m/s^2, p', q', r' in rad/s^2; phi, theta from zero lateral load and the climb rate in closed form) at z = (alpha, beta, dT, de, da, dr), p = (V, gamma, rho, psi').",
+                outputs: vec![("r", "r_out", &t.turn[..], 6)],
+            },
+        ),
+        (
+            &TURN_INPUTS,
+            Func {
+                name: "trim_turn_jacobian",
+                doc: "The coordinated-turn equations and their Jacobian dr/dz, row-major 6 x 6.",
+                outputs: vec![
+                    ("r", "r_out", &t.turn[..], 6),
+                    ("J", "j_out", &t.turn_jacobian[..], 6),
+                ],
+            },
+        ),
+    ];
+    funcs
+        .iter()
+        .map(|(inputs, f)| {
+            let mut body = String::new();
+            function(
+                &mut body,
+                lang,
+                layout,
+                name,
+                &t.graph,
+                &t.arguments,
+                inputs,
+                f,
+            );
+            (f.name, body)
+        })
+        .collect()
 }
 
 fn domain_function(out: &mut String, lang: Lang, name: &str, m: &TracedModel) {
@@ -525,39 +656,39 @@ fn emit_parts<'a>(
         Func {
             name: "residual",
             doc: "The residual F(x', x, u; rho) of (2.36a-i), 9 rows.",
-            outputs: vec![("F", "f_out", &m.residual[..])],
+            outputs: vec![("F", "f_out", &m.residual[..], 9)],
         },
         Func {
             name: "jacobians",
             doc: "M = dF/dx', K = dF/dx, U = -dF/du (2.42), row-major.",
             outputs: vec![
-                ("M", "m_out", &m.m[..]),
-                ("K", "k_out", &m.k[..]),
-                ("U", "u_out", &m.u[..]),
+                ("M", "m_out", &m.m[..], 9),
+                ("K", "k_out", &m.k[..], 9),
+                ("U", "u_out", &m.u[..], 9),
             ],
         },
         Func {
             name: "state_space",
             doc: "M, K, U and A = -M^-1 K, B = M^-1 U (2.103), row-major.",
             outputs: vec![
-                ("M", "m_out", &m.m[..]),
-                ("K", "k_out", &m.k[..]),
-                ("U", "u_out", &m.u[..]),
-                ("A", "a_out", &m.a[..]),
-                ("B", "b_out", &m.b[..]),
+                ("M", "m_out", &m.m[..], 9),
+                ("K", "k_out", &m.k[..], 9),
+                ("U", "u_out", &m.u[..], 9),
+                ("A", "a_out", &m.a[..], 9),
+                ("B", "b_out", &m.b[..], 9),
             ],
         },
         Func {
             name: "actions",
             doc: "The aerodynamic and propulsive actions alone: force (X, Y, Z) in N and moment (L, M, N) in N m, body axes at G (2.35).",
-            outputs: vec![("FM", "fm_out", &m.actions[..])],
+            outputs: vec![("FM", "fm_out", &m.actions[..], 6)],
         },
         Func {
             name: "actions_jacobian",
             doc: "The actions and their Jacobian, row-major 6 x 14, columns (U, V, W, p, q, r, U', V', W', dT, de, da, dr, rho).",
             outputs: vec![
-                ("FM", "fm_out", &m.actions[..]),
-                ("J", "j_out", &m.actions_jacobian[..]),
+                ("FM", "fm_out", &m.actions[..], 6),
+                ("J", "j_out", &m.actions_jacobian[..], 6),
             ],
         },
     ];
@@ -565,7 +696,16 @@ fn emit_parts<'a>(
     let mut temps = 0;
     for f in &funcs {
         let mut body = String::new();
-        let t = function(&mut body, lang, layout, name, m, f);
+        let t = function(
+            &mut body,
+            lang,
+            layout,
+            name,
+            &m.graph,
+            &m.arguments,
+            &MODEL_INPUTS,
+            f,
+        );
         if f.name == "state_space" {
             temps = t;
         }
@@ -574,11 +714,30 @@ fn emit_parts<'a>(
     let mut body = String::new();
     domain_function(&mut body, lang, name, m);
     bodies.push(("domain", body));
+    if let Ok(t) = &m.trim {
+        bodies.extend(trim_functions(lang, layout, name, t));
+    }
     let mut top = String::new();
     header(&mut top, lang, layout, name, m, p, temps);
     match lang {
         Lang::C => top.push_str("\n#include <math.h>\n"),
-        Lang::Rust => top.push_str(RUST_ATTRIBUTES),
+        Lang::Rust => {
+            top.push_str(RUST_ATTRIBUTES);
+            let ms = &m.mass;
+            let _ = write!(
+                top,
+                "\n/// The mass properties traced: `(m, Jx, Jy, Jz, Jxz)` (kg, kg m^2).\n\
+                 pub const MASS: [f64; 5] = [{}, {}, {}, {}, {}];\n\
+                 /// The gravity traced (m/s^2).\n\
+                 pub const G: f64 = {};\n",
+                literal(ms.m),
+                literal(ms.jx),
+                literal(ms.jy),
+                literal(ms.jz),
+                literal(ms.jxz),
+                literal(m.g)
+            );
+        }
     }
     Ok(Emitted { top, bodies })
 }
@@ -589,7 +748,7 @@ const RUST_ATTRIBUTES: &str = "\n#![forbid(unsafe_code)]\n\
      // Generated straight-line code: long functions of temporaries, exact literals.\n\
      #![allow(clippy::approx_constant, clippy::excessive_precision, clippy::too_many_lines)]\n\
      #![allow(clippy::neg_multiply, clippy::nonminimal_bool, clippy::neg_cmp_op_on_partial_ord)]\n\
-     #![allow(clippy::too_many_arguments, clippy::unreadable_literal)]\n";
+     #![allow(clippy::too_many_arguments, clippy::unreadable_literal, clippy::eq_op)]\n";
 
 /// A generated file before it is put together: the header (and includes
 /// or attributes), and each function's source by name.

@@ -138,6 +138,8 @@ impl<'a> Printer<'a> {
                 Argument::X(i) => format!("x[{i}]"),
                 Argument::U(i) => format!("u[{i}]"),
                 Argument::Rho => "rho".into(),
+                Argument::Z(i) => format!("z[{i}]"),
+                Argument::P(i) => format!("p[{i}]"),
             },
             _ => format!("t{}", id.0),
         }

@@ -32,6 +32,11 @@ pub enum Argument {
     U(usize),
     /// `rho`: the air density (kg/m^3).
     Rho,
+    /// `z[i]`: an unknown of a trim kernel (its order in
+    /// [`crate::analysis::trim::kernels`]).
+    Z(usize),
+    /// `p[i]`: a parameter of a trim kernel.
+    P(usize),
 }
 
 /// One bound of the model's domain, as generated code checks it: the point
@@ -94,6 +99,135 @@ pub struct TracedModel {
     pub domain: Vec<DomainBound>,
     /// Conditions the generic code assumed while traced.
     pub assumptions: Vec<Assumption>,
+    /// The trim kernels (`NAME_trim_level`, `NAME_trim_turn`); `None` when
+    /// tracing the trim equations recorded an assumption (a branch on the
+    /// sample, which a kernel would have no domain function to check), with
+    /// the reason.
+    pub trim: std::result::Result<TracedTrim, String>,
+    /// The mass properties traced (kg, kg m^2).
+    pub mass: MassProperties,
+    /// The gravity traced (m/s^2).
+    pub g: f64,
+}
+
+/// The traced trim equations of one aircraft (their own graph): the level
+/// kernel `(alpha, de, dT; V, gamma, rho)` and the reduced coordinated
+/// turn `(alpha, beta, dT, de, da, dr; V, gamma, rho, psi')` of
+/// [`crate::analysis::trim::kernels`], each with its Jacobian in the
+/// unknowns (row-major).
+#[derive(Debug, Clone)]
+pub struct TracedTrim {
+    /// The expression graph of both kernels.
+    pub graph: Graph,
+    /// The argument each symbol index stands for ([`Argument::Z`],
+    /// [`Argument::P`]).
+    pub arguments: Vec<Argument>,
+    /// The level equations (3).
+    pub level: Vec<NodeId>,
+    /// Their Jacobian, row-major 3 x 3.
+    pub level_jacobian: Vec<NodeId>,
+    /// The turn equations (6).
+    pub turn: Vec<NodeId>,
+    /// Their Jacobian, row-major 6 x 6.
+    pub turn_jacobian: Vec<NodeId>,
+}
+
+/// Sample points of the trim trace (only recorded assumptions depend on
+/// them).
+const SAMPLE_LEVEL: ([f64; 3], [f64; 3]) = ([0.05, 0.01, 0.5], [50.0, 0.0, 1.1]);
+const SAMPLE_TURN: ([f64; 6], [f64; 4]) =
+    ([0.05, 0.01, 0.5, 0.01, 0.0, 0.0], [50.0, 0.0, 1.1, 0.1]);
+
+fn jacobian_rows(gr: &mut Graph, f: &[NodeId], z: &[NodeId]) -> Vec<NodeId> {
+    let cols: Vec<Vec<NodeId>> = z
+        .iter()
+        .map(|v| {
+            let mut memo = HashMap::new();
+            f.iter().map(|r| gr.diff(*r, *v, &mut memo)).collect()
+        })
+        .collect();
+    let n = z.len();
+    (0..f.len() * n).map(|q| cols[q % n][q / n]).collect()
+}
+
+/// Trace the trim kernels of the aircraft (mass properties `mass`, gravity
+/// `g`, model `aero`): the generic trim equations
+/// ([`crate::analysis::trim::kernels::level_equations`],
+/// [`crate::analysis::trim::kernels::turn_equations`]) on the symbolic
+/// scalar, and their Jacobians by the chain rule on the graph.
+///
+/// `Err` with the reason when the trace recorded an assumption, or a trace
+/// is already active on this thread.
+pub fn trace_trim<A: AeroModel>(
+    mass: &MassProperties,
+    g: f64,
+    aero: &A,
+) -> std::result::Result<TracedTrim, String> {
+    use crate::analysis::trim::kernels::{
+        level_equations, turn_equations, LEVEL_PARAMETERS, LEVEL_UNKNOWNS, TURN_PARAMETERS,
+        TURN_UNKNOWNS,
+    };
+    let t = Trace::new().ok_or("a symbolic trace is already active on this thread")?;
+    let mut arguments = Vec::new();
+    let mut sym = |name: String, sample: f64, arg: Argument| {
+        arguments.push(arg);
+        t.symbol(&name, sample)
+    };
+    let zl: [Sym; 3] = std::array::from_fn(|i| {
+        sym(
+            format!("level_{}", LEVEL_UNKNOWNS[i]),
+            SAMPLE_LEVEL.0[i],
+            Argument::Z(i),
+        )
+    });
+    let pl: [Sym; 3] = std::array::from_fn(|i| {
+        sym(
+            format!("level_{}", LEVEL_PARAMETERS[i]),
+            SAMPLE_LEVEL.1[i],
+            Argument::P(i),
+        )
+    });
+    let zt: [Sym; 6] = std::array::from_fn(|i| {
+        sym(
+            format!("turn_{}", TURN_UNKNOWNS[i]),
+            SAMPLE_TURN.0[i],
+            Argument::Z(i),
+        )
+    });
+    let pt: [Sym; 4] = std::array::from_fn(|i| {
+        sym(
+            format!("turn_{}", TURN_PARAMETERS[i]),
+            SAMPLE_TURN.1[i],
+            Argument::P(i),
+        )
+    });
+    let fl = level_equations(mass, g, aero, &zl, &pl).map_err(|e| e.to_string())?;
+    let ft = turn_equations(mass, g, aero, &zt, &pt).map_err(|e| e.to_string())?;
+    let ids = |v: &[Sym]| v.iter().map(|s| s.id()).collect::<Vec<NodeId>>();
+    let (level, turn) = (ids(&fl), ids(&ft));
+    let (level_jacobian, turn_jacobian) = t.with_graph(|gr| {
+        (
+            jacobian_rows(gr, &level, &ids(&zl)),
+            jacobian_rows(gr, &turn, &ids(&zt)),
+        )
+    });
+    let graph = t.finish();
+    if let Some(c) = graph.conditions().first() {
+        return Err(format!(
+            "the trim equations assumed {} {} {} while traced",
+            graph.infix(c.lhs),
+            c.op.symbol(),
+            graph.infix(c.rhs)
+        ));
+    }
+    Ok(TracedTrim {
+        graph,
+        arguments,
+        level,
+        level_jacobian,
+        turn,
+        turn_jacobian,
+    })
 }
 
 /// The columns of the actions' Jacobian: what the aerodynamic model sees
@@ -242,6 +376,7 @@ pub fn trace_aircraft<A: AeroModel + ModelChecks>(
     // every symbol of the graph is an argument (a model cannot add its own)
     debug_assert!(graph.names().len() == arguments.len());
     debug_assert!(!matches!(graph.node(residual[0]), Node::NonFinite(_)));
+    let trim = trace_trim(mass, g, aero);
     Ok(TracedModel {
         graph,
         arguments,
@@ -256,5 +391,8 @@ pub fn trace_aircraft<A: AeroModel + ModelChecks>(
         blocks,
         domain,
         assumptions,
+        trim,
+        mass: *mass,
+        g,
     })
 }

@@ -95,6 +95,8 @@ mod condition;
 mod equations;
 // The trim in general form.
 mod general;
+// Generated trim equations: their setups, tracing entries and evaluators.
+pub mod kernels;
 // The linear solves of the Newton steps (elimination, 3x3 closed form).
 mod linear_solve;
 // Newton's method with chord steps and the Levenberg-Marquardt fallback.
@@ -213,7 +215,7 @@ fn solve<A: AeroModel + ModelChecks, M: Atmosphere, const N: usize>(
     for i in 0..N {
         z0[i] = par.base.get(setup.free[i]);
     }
-    let solved = newton(&rigid, &sc, setup, par, z0, opts)?;
+    let solved = newton(&rigid, &sc, setup, par, z0, opts, ac.aero.trim_kernels())?;
     finish(
         ac,
         &rigid,

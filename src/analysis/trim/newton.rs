@@ -3,10 +3,12 @@
 //! Jacobian from the faster dual type for the number of unknowns.
 
 use super::at_most;
-use super::equations::{equations, equations_and_rows, Evaluated, Params, RowScale, Setup};
+use super::equations::{Evaluated, Params, RowScale, Setup};
+use super::kernels::{level_kernel, turn_kernel, DualEquations, TrimEquations};
 use super::linear_solve::{solve_keeping, solve_linear, Factors, ROW_WIDTH};
 use super::{Convergence, TrimOptions};
-use crate::analysis::linearize::{all_finite, values};
+use crate::aero::buildup::TrimKernels;
+use crate::analysis::linearize::all_finite;
 use crate::error::{Error, Result};
 use crate::model::aerodynamics::AeroModel;
 use crate::model::equations::RigidAircraft;
@@ -71,8 +73,10 @@ const fn uses_jet(n: usize) -> bool {
 /// so the choice follows the machine it runs on.
 const PAD_3_UNKNOWNS: bool = !cfg!(target_feature = "avx512vl");
 
-/// Newton with backtracking, Levenberg-Marquardt as fallback, with the
-/// Jacobian from the faster dual type for `N` unknowns.
+/// Newton with backtracking, Levenberg-Marquardt as fallback, on the
+/// generated `kernels` when they compute these equations for this aircraft
+/// ([`level_kernel`], [`turn_kernel`]), else with the Jacobian from the
+/// faster dual type for `N` unknowns.
 pub(super) fn newton<A: AeroModel, const N: usize>(
     ac: &RigidAircraft<&A>,
     sc: &RowScale,
@@ -80,22 +84,31 @@ pub(super) fn newton<A: AeroModel, const N: usize>(
     par: &Params<f64>,
     z0: SVector<f64, N>,
     opts: &TrimOptions,
+    kernels: Option<&TrimKernels>,
 ) -> Result<Solved<N>> {
+    if let Some(k) = kernels {
+        if let Some(e) = level_kernel(k, ac, setup, par) {
+            return newton_with::<_, N, ROW_WIDTH>(&e, setup, z0, opts);
+        }
+        if let Some(e) = turn_kernel(k, ac, setup, par) {
+            return newton_with::<_, N, ROW_WIDTH>(&e, setup, z0, opts);
+        }
+    }
     if N == 3 && PAD_3_UNKNOWNS {
-        newton_with::<A, Jet64<4>, N, ROW_WIDTH>(ac, sc, setup, par, z0, opts)
+        dual::<A, Jet64<4>, N, ROW_WIDTH>(ac, sc, setup, par, z0, opts)
     } else if uses_jet(N) {
-        newton_with::<A, Jet64<N>, N, ROW_WIDTH>(ac, sc, setup, par, z0, opts)
+        dual::<A, Jet64<N>, N, ROW_WIDTH>(ac, sc, setup, par, z0, opts)
     } else if N <= ROW_WIDTH {
-        newton_with::<A, DualSVec64<N>, N, ROW_WIDTH>(ac, sc, setup, par, z0, opts)
+        dual::<A, DualSVec64<N>, N, ROW_WIDTH>(ac, sc, setup, par, z0, opts)
     } else {
-        newton_with::<A, DualSVec64<N>, N, N>(ac, sc, setup, par, z0, opts)
+        dual::<A, DualSVec64<N>, N, N>(ac, sc, setup, par, z0, opts)
     }
 }
 
-/// Newton with backtracking, Levenberg-Marquardt as fallback; the Jacobian
-/// from the dual type `J`, eliminated in rows of `W >= N` (see
-/// [`ROW_WIDTH`]).
-fn newton_with<A: AeroModel, J: ForwardDual<N>, const N: usize, const W: usize>(
+/// Newton on the generic equations with the Jacobian from the dual type
+/// `J`, eliminated in rows of `W >= N` (see [`ROW_WIDTH`]).
+#[inline(always)]
+fn dual<A: AeroModel, J: ForwardDual<N>, const N: usize, const W: usize>(
     ac: &RigidAircraft<&A>,
     sc: &RowScale,
     setup: &Setup<N>,
@@ -103,11 +116,25 @@ fn newton_with<A: AeroModel, J: ForwardDual<N>, const N: usize, const W: usize>(
     z0: SVector<f64, N>,
     opts: &TrimOptions,
 ) -> Result<Solved<N>> {
-    let pd = par.lifted::<J>();
-    let eval = |z: &SVector<f64, N>| {
-        let g = equations(ac, sc, setup, &pd, &J::seed_vector(z));
-        (values(&g), J::jacobian(&g))
+    let eq = DualEquations {
+        ac,
+        sc,
+        setup,
+        par,
+        lifted: par.lifted::<J>(),
     };
+    newton_with::<_, N, W>(&eq, setup, z0, opts)
+}
+
+/// Newton with backtracking, Levenberg-Marquardt as fallback, on the
+/// equations `eq` of `setup`, eliminated in rows of `W >= N`.
+fn newton_with<E: TrimEquations<N>, const N: usize, const W: usize>(
+    eq: &E,
+    setup: &Setup<N>,
+    z0: SVector<f64, N>,
+    opts: &TrimOptions,
+) -> Result<Solved<N>> {
+    let eval = |z: &SVector<f64, N>| eq.with_jacobian(z);
     let norm2 = |f: &SVector<f64, N>| {
         let n = f.norm_squared();
         if n.is_finite() {
@@ -181,14 +208,14 @@ fn newton_with<A: AeroModel, J: ForwardDual<N>, const N: usize, const W: usize>(
                 let fmax = max_abs(&f);
                 if fmax < 1e-4 || k_quad * fmax * fmax < 1e-4 {
                     let zn = z + dz;
-                    let (fnew, rows) = equations_and_rows(ac, sc, setup, par, &zn);
+                    let (fnew, rows) = eq.value(&zn);
                     let fnmax = max_abs(&fnew);
                     if fnmax < opts.tolerance {
                         return Ok(Solved {
                             z: zn,
                             iterations: it + 1,
                             by: Convergence::Residual,
-                            last: Some(rows),
+                            last: rows,
                         });
                     }
                     // Chord steps: when the full step contracted the
@@ -212,7 +239,7 @@ fn newton_with<A: AeroModel, J: ForwardDual<N>, const N: usize, const W: usize>(
                                 break;
                             }
                             let zt = zc + dc;
-                            let (ft, rows) = equations_and_rows(ac, sc, setup, par, &zt);
+                            let (ft, rows) = eq.value(&zt);
                             let ftmax = max_abs(&ft);
                             chords += 1;
                             if ftmax < opts.tolerance {
@@ -220,7 +247,7 @@ fn newton_with<A: AeroModel, J: ForwardDual<N>, const N: usize, const W: usize>(
                                     z: zt,
                                     iterations: it + 1 + chords,
                                     by: Convergence::Residual,
-                                    last: Some(rows),
+                                    last: rows,
                                 });
                             }
                             if !at_most(ftmax, 0.1 * fcmax) {

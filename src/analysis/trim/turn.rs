@@ -7,6 +7,7 @@ use super::equations::{Params, Rule, Setup};
 use super::{Constraint, TrimVariable};
 use crate::model::kinematics::EulerTrig;
 use crate::model::scalar::{sin_cos, Scalar};
+use crate::model::symbolic::Cmp;
 
 /// The bank and pitch angles `(phi, theta)` (rad) of a steady coordinated
 /// turn at turn rate `psi'` (rad/s), flight-path angle `gamma` (rad) and
@@ -102,11 +103,11 @@ pub(super) fn turn_attitude_trig<D: Scalar>(
     // the principal branch of the tangent, `|phi| < 90 deg` (a negative
     // `den` would put `atan2` a half turn away, where the constraints do not
     // hold)
-    let (num, den) = if den.re() < 0.0 {
-        (-num, -den)
-    } else {
-        (num, den)
-    };
+    // (a selection, so that a traced kernel keeps both branches)
+    let (num, den) = (
+        D::select(den, Cmp::Lt, 0.0, || -num, || num),
+        D::select(den, Cmp::Lt, 0.0, || -den, || den),
+    );
     let inv = (num * num + den * den).sqrt().recip();
     let (sf, cf) = (num * inv, den * inv);
     let aa = ca * cb;

@@ -17,7 +17,7 @@
 #[rustfmt::skip]
 pub mod trainer;
 
-use crate::aero::buildup::{ModelChecks, TracedBound};
+use crate::aero::buildup::{ModelChecks, TracedBound, TrimKernels};
 use crate::analysis::linearize::{
     diagnose_mass_matrix, reference_xdot, ImplicitSystem, Linearization,
 };
@@ -96,6 +96,20 @@ pub fn trainer_functions() -> GeneratedFunctions {
         jacobians: trainer::jacobians,
         state_space: trainer::state_space,
         domain: trainer::domain,
+    }
+}
+
+/// The trim kernels of the checked-in `trainer` ([`trainer`]), with the
+/// mass properties and gravity it was generated with.
+pub fn trainer_kernels() -> TrimKernels {
+    let [m, jx, jy, jz, jxz] = trainer::MASS;
+    TrimKernels {
+        mass: crate::model::rigid_body::MassProperties { m, jx, jy, jz, jxz },
+        g: trainer::G,
+        level: trainer::trim_level,
+        level_jacobian: trainer::trim_level_jacobian,
+        turn: trainer::trim_turn,
+        turn_jacobian: trainer::trim_turn_jacobian,
     }
 }
 
@@ -264,13 +278,17 @@ impl ImplicitSystem<N_STATES, 4> for GeneratedModel {
 /// derivatives; a second-order scalar gets zero second derivatives, so
 /// only the first-order duals of trim, linearization and sweep are
 /// meaningful). The checks of the model's domain are those of `checks`
-/// (the model it was generated from).
+/// (the model it was generated from). With `trim` the level and turn
+/// trims run on the generated trim kernels (for an aircraft of the mass
+/// properties and gravity they were generated with).
 #[derive(Debug, Clone)]
 pub struct GeneratedAero<C> {
     /// The generated functions.
     pub functions: GeneratedFunctions,
     /// The domain checks and one-sided notes ([`ModelChecks`]).
     pub checks: C,
+    /// The generated trim kernels, if any ([`ModelChecks::trim_kernels`]).
+    pub trim: Option<TrimKernels>,
 }
 
 impl<C> AeroModel for GeneratedAero<C> {
@@ -342,11 +360,16 @@ impl<C: ModelChecks> ModelChecks for GeneratedAero<C> {
     fn traced_domain(&self, air: &AirData<Sym>) -> Vec<TracedBound> {
         self.checks.traced_domain(air)
     }
+    fn trim_kernels(&self) -> Option<&TrimKernels> {
+        self.trim.as_ref()
+    }
 }
 
 /// The trainer (`aircraft/trainer.toml`, loaded as `ac`) with its
 /// aerodynamic model replaced by the checked-in generated one
-/// ([`trainer`]); mass, geometry, limits and checks are `ac`'s.
+/// ([`trainer`]); mass, geometry, limits and checks are `ac`'s. Level and
+/// turn trims run on the generated trim kernels while `ac`'s mass
+/// properties and gravity are the trainer's ([`trainer_kernels`]).
 pub fn trainer_aircraft(
     ac: &crate::aero::buildup::NonlinearAircraft<crate::aero::buildup::BuildUp>,
 ) -> crate::aero::buildup::NonlinearAircraft<GeneratedAero<crate::aero::buildup::BuildUp>> {
@@ -357,6 +380,7 @@ pub fn trainer_aircraft(
         aero: GeneratedAero {
             functions: trainer_functions(),
             checks: ac.aero.clone(),
+            trim: Some(trainer_kernels()),
         },
         limits: ac.limits,
         g: ac.g,

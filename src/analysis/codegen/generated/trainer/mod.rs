@@ -9,6 +9,11 @@
 //!   trainer::actions, trainer::actions_jacobian: the aerodynamic and propulsive actions (X, Y, Z, L, M, N) alone, and
 //!     their Jacobian (6x14, columns U, V, W, p, q, r, U', V', W', dT, de, da, dr, rho)
 //!   trainer::domain: 0 inside the model's domain, else a code below
+//!   trainer::trim_level, trainer::trim_level_jacobian: the level-trim equations (U', W', q') at
+//!     z = (alpha, de, dT), p = (V, gamma, rho), and their Jacobian dr/dz (3x3)
+//!   trainer::trim_turn, trainer::trim_turn_jacobian: the coordinated-turn equations (U', V', W', p', q', r')
+//!     at z = (alpha, beta, dT, de, da, dr), p = (V, gamma, rho, psi'), and dr/dz (6x6);
+//!     rows scaled to accelerations (forces / m, J^-1 moments), as flightlin's trim
 //! x = (U, V, W, p, q, r, phi, theta, psi) in m/s, rad/s, rad (body axes at the centre of gravity), xdot its derivative,
 //! u = (dT, de, da, dr) (throttle 0..1, deflections in rad), rho the air density (kg/m^3).
 //! Force rows in N, moment rows in N m, kinematic rows in rad/s. Matrices column-major:
@@ -27,7 +32,12 @@
 // Generated straight-line code: long functions of temporaries, exact literals.
 #![allow(clippy::approx_constant, clippy::excessive_precision, clippy::too_many_lines)]
 #![allow(clippy::neg_multiply, clippy::nonminimal_bool, clippy::neg_cmp_op_on_partial_ord)]
-#![allow(clippy::too_many_arguments, clippy::unreadable_literal)]
+#![allow(clippy::too_many_arguments, clippy::unreadable_literal, clippy::eq_op)]
+
+/// The mass properties traced: `(m, Jx, Jy, Jz, Jxz)` (kg, kg m^2).
+pub const MASS: [f64; 5] = [1100.0, 1285.0, 1825.0, 2667.0, 0.0];
+/// The gravity traced (m/s^2).
+pub const G: f64 = 9.80665;
 
 #[rustfmt::skip]
 mod residual;
@@ -47,3 +57,15 @@ pub use actions_jacobian::actions_jacobian;
 #[rustfmt::skip]
 mod domain;
 pub use domain::domain;
+#[rustfmt::skip]
+mod trim_level;
+pub use trim_level::trim_level;
+#[rustfmt::skip]
+mod trim_level_jacobian;
+pub use trim_level_jacobian::trim_level_jacobian;
+#[rustfmt::skip]
+mod trim_turn;
+pub use trim_turn::trim_turn;
+#[rustfmt::skip]
+mod trim_turn_jacobian;
+pub use trim_turn_jacobian::trim_turn_jacobian;
