@@ -25,7 +25,7 @@
 //! the README are measured in the `perf` profile (`Cargo.toml`: one code
 //! generation unit, fat link-time optimisation); CI runs the quick mode in
 //! the release profile its tests were built in.
-//! `--profile W1|W1_gen|W2|W3|W4` runs one workload in a loop for 5 s (for a
+//! `--profile W1|W1_gen|W2|W2_gen|W3|W3_gen|W4` runs one workload in a loop for 5 s (for a
 //! profiler), `--profile W2 --calls N` exactly N times (for instruction
 //! counts).
 
@@ -105,6 +105,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 
     if let Some(w) = profile {
         let w3c = FlightCondition::turn_rate(60.0, 1000.0, 0.1);
+        let gac = flightlin::analysis::codegen::generated::trainer_aircraft(&ac);
         // `--calls N`: exactly N calls (for instruction counts under
         // `valgrind --tool=callgrind`), else calls for 5 s
         let calls: Option<usize> = args
@@ -139,6 +140,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     }
                     "W3" => {
                         let r = trim(black_box(&ac), black_box(&w3c), black_box(&opts));
+                        black_box(&r);
+                    }
+                    "W2_gen" => {
+                        let r = trim(black_box(&gac), black_box(&w2c), black_box(&opts));
+                        black_box(&r);
+                    }
+                    "W3_gen" => {
+                        let r = trim(black_box(&gac), black_box(&w3c), black_box(&opts));
                         black_box(&r);
                     }
                     _ => {

@@ -168,7 +168,16 @@ pub fn check_air_data(v: &Vector3<f64>) -> Result<()> {
         });
     }
     // |v| without squaring, which would overflow to inf for huge components
-    let va = u.hypot(w).hypot(vs);
+    // (`hypot`); where the sum of squares is far inside both bounds, its
+    // square root (within an ulp of it, and there no bound is near: the
+    // decisions below are the same; two `hypot` calls cost about 25 ns of
+    // a 700 ns trim)
+    let s2 = u * u + vs * vs + w * w;
+    let va = if s2 > 4e-6 && s2 < 1e298 {
+        s2.sqrt()
+    } else {
+        u.hypot(w).hypot(vs)
+    };
     if va > MAX_AIRSPEED {
         return Err(Error::OutOfRange {
             field: "airspeed".into(),

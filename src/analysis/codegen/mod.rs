@@ -472,19 +472,17 @@ fn function(
             out.push_str("    return bad;\n}\n");
         }
         Lang::Rust => {
-            let chain: Vec<String> = f
-                .outputs
-                .iter()
-                .map(|o| format!("{}.iter()", o.1))
-                .collect();
-            let mut it = chain[0].clone();
-            for c in &chain[1..] {
-                it = format!("{it}.chain({c})");
+            // one loop per array (a reduction the compiler vectorizes; over
+            // a chain of iterators it did not)
+            out.push_str("    let mut bad = false;\n");
+            for o in &f.outputs {
+                let _ = writeln!(
+                    out,
+                    "    for v in {}.iter() {{ bad |= !v.is_finite(); }}",
+                    o.1
+                );
             }
-            let _ = writeln!(
-                out,
-                "    i32::from({it}.fold(false, |bad, v| bad | !v.is_finite()))\n}}"
-            );
+            out.push_str("    i32::from(bad)\n}\n");
         }
     }
     prog.temporaries

@@ -121,6 +121,16 @@ pub fn trainer_model(rho: f64) -> GeneratedModel {
     }
 }
 
+/// The storage of a 9 x 9 matrix as the array a generated function fills.
+fn square(m: &mut SMatrix<f64, 9, 9>) -> Option<&mut [f64; 81]> {
+    m.as_mut_slice().try_into().ok()
+}
+
+/// The storage of a 9 x 4 matrix as the array a generated function fills.
+fn tall(m: &mut SMatrix<f64, 9, 4>) -> Option<&mut [f64; 36]> {
+    m.as_mut_slice().try_into().ok()
+}
+
 fn arr<const N: usize, D: Scalar>(v: &SVector<D, N>) -> [f64; N] {
     std::array::from_fn(|i| v[i].re())
 }
@@ -171,19 +181,28 @@ impl GeneratedModel {
     ) -> Result<Linearization<N_STATES, 4>> {
         let xd0 = reference_xdot(x0)?;
         let (xd, x, u) = (arr(&xd0), arr(x0), arr(u0));
-        let (mut m, mut k, mut uu, mut a, mut b) =
-            ([0.0; 81], [0.0; 81], [0.0; 36], [0.0; 81], [0.0; 36]);
-        let bad = (self.functions.state_space)(
-            &xd, &x, &u, self.rho, &mut m, &mut k, &mut uu, &mut a, &mut b,
-        );
-        let lin = Linearization {
+        // the generated code writes straight into the result's matrices
+        // (column-major, nalgebra's storage): no copy of the 2.5 kB
+        let mut lin = Linearization {
             states: state::NAMES,
             inputs: input::NAMES,
-            m: SMatrix::from_column_slice(&m),
-            k: SMatrix::from_column_slice(&k),
-            u: SMatrix::from_column_slice(&uu),
-            a: SMatrix::from_column_slice(&a),
-            b: SMatrix::from_column_slice(&b),
+            m: SMatrix::zeros(),
+            k: SMatrix::zeros(),
+            u: SMatrix::zeros(),
+            a: SMatrix::zeros(),
+            b: SMatrix::zeros(),
+        };
+        let bad = match (
+            square(&mut lin.m),
+            square(&mut lin.k),
+            tall(&mut lin.u),
+            square(&mut lin.a),
+            tall(&mut lin.b),
+        ) {
+            (Some(m), Some(k), Some(uu), Some(a), Some(b)) => {
+                (self.functions.state_space)(&xd, &x, &u, self.rho, m, k, uu, a, b)
+            }
+            _ => 1,
         };
         if bad != 0 {
             return Err(self.explain(&x, &u, &lin));

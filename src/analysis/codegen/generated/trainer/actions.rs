@@ -88,5 +88,7 @@ pub fn actions(xdot: &[f64; 9], x: &[f64; 9], u: &[f64; 4], rho: f64, fm_out: &m
     fm_out[3] = t156;
     fm_out[4] = t159;
     fm_out[5] = t160;
-    i32::from(fm_out.iter().fold(false, |bad, v| bad | !v.is_finite()))
+    let mut bad = false;
+    for v in fm_out.iter() { bad |= !v.is_finite(); }
+    i32::from(bad)
 }

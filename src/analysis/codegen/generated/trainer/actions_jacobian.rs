@@ -492,5 +492,8 @@ pub fn actions_jacobian(xdot: &[f64; 9], x: &[f64; 9], u: &[f64; 4], rho: f64, f
     j_out[71] = t711;
     j_out[77] = t723;
     j_out[83] = t941;
-    i32::from(fm_out.iter().chain(j_out.iter()).fold(false, |bad, v| bad | !v.is_finite()))
+    let mut bad = false;
+    for v in fm_out.iter() { bad |= !v.is_finite(); }
+    for v in j_out.iter() { bad |= !v.is_finite(); }
+    i32::from(bad)
 }

@@ -663,5 +663,9 @@ pub fn jacobians(xdot: &[f64; 9], x: &[f64; 9], u: &[f64; 4], rho: f64, m_out: &
     u_out[17] = 0.0;
     u_out[26] = 0.0;
     u_out[35] = 0.0;
-    i32::from(m_out.iter().chain(k_out.iter()).chain(u_out.iter()).fold(false, |bad, v| bad | !v.is_finite()))
+    let mut bad = false;
+    for v in m_out.iter() { bad |= !v.is_finite(); }
+    for v in k_out.iter() { bad |= !v.is_finite(); }
+    for v in u_out.iter() { bad |= !v.is_finite(); }
+    i32::from(bad)
 }

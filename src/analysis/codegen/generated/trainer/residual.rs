@@ -153,5 +153,7 @@ pub fn residual(xdot: &[f64; 9], x: &[f64; 9], u: &[f64; 4], rho: f64, f_out: &m
     f_out[6] = t242;
     f_out[7] = t244;
     f_out[8] = t246;
-    i32::from(f_out.iter().fold(false, |bad, v| bad | !v.is_finite()))
+    let mut bad = false;
+    for v in f_out.iter() { bad |= !v.is_finite(); }
+    i32::from(bad)
 }

@@ -57,5 +57,7 @@ pub fn trim_level(z: &[f64; 3], p: &[f64; 3], r_out: &mut [f64; 3]) -> i32 {
     r_out[0] = t125;
     r_out[1] = t126;
     r_out[2] = t130;
-    i32::from(r_out.iter().fold(false, |bad, v| bad | !v.is_finite()))
+    let mut bad = false;
+    for v in r_out.iter() { bad |= !v.is_finite(); }
+    i32::from(bad)
 }

@@ -137,5 +137,8 @@ pub fn trim_level_jacobian(z: &[f64; 3], p: &[f64; 3], r_out: &mut [f64; 3], j_o
     j_out[2] = t432;
     j_out[5] = t458;
     j_out[8] = 0.0;
-    i32::from(r_out.iter().chain(j_out.iter()).fold(false, |bad, v| bad | !v.is_finite()))
+    let mut bad = false;
+    for v in r_out.iter() { bad |= !v.is_finite(); }
+    for v in j_out.iter() { bad |= !v.is_finite(); }
+    i32::from(bad)
 }

@@ -197,5 +197,7 @@ pub fn trim_turn(z: &[f64; 6], p: &[f64; 4], r_out: &mut [f64; 6]) -> i32 {
     r_out[3] = t367;
     r_out[4] = t368;
     r_out[5] = t369;
-    i32::from(r_out.iter().fold(false, |bad, v| bad | !v.is_finite()))
+    let mut bad = false;
+    for v in r_out.iter() { bad |= !v.is_finite(); }
+    i32::from(bad)
 }

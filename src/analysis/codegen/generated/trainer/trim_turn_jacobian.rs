@@ -749,5 +749,8 @@ pub fn trim_turn_jacobian(z: &[f64; 6], p: &[f64; 4], r_out: &mut [f64; 6], j_ou
     j_out[23] = 0.0;
     j_out[29] = t1047;
     j_out[35] = t1065;
-    i32::from(r_out.iter().chain(j_out.iter()).fold(false, |bad, v| bad | !v.is_finite()))
+    let mut bad = false;
+    for v in r_out.iter() { bad |= !v.is_finite(); }
+    for v in j_out.iter() { bad |= !v.is_finite(); }
+    i32::from(bad)
 }
