@@ -5,7 +5,7 @@
 //! central differences too, and the trim's use of them (taken when the
 //! aircraft fits, not taken when its mass differs).
 
-use flightlin::aero::buildup::TrimKernels;
+use flightlin::aero::buildup::GeneratedKernels;
 use flightlin::analysis::codegen::generated::{trainer, trainer_aircraft};
 use flightlin::analysis::trim::kernels::{level_equations, turn_equations};
 use flightlin::analysis::trim::{trim, FlightCondition, TrimOptions};
@@ -334,8 +334,8 @@ fn nan_turn_jacobian(_: &[f64; 6], _: &[f64; 4], r: &mut [f64; 6], j: &mut [f64;
 fn the_trim_runs_on_the_kernels_only_for_the_aircraft_they_were_generated_for() {
     let ac = load("aircraft/trainer.toml").unwrap();
     let mut gac = trainer_aircraft(&ac);
-    let k = gac.aero.trim.expect("the trainer has kernels");
-    gac.aero.trim = Some(TrimKernels {
+    let k = gac.aero.kernels.expect("the trainer has kernels");
+    gac.aero.kernels = Some(GeneratedKernels {
         level: nan_level,
         level_jacobian: nan_level_jacobian,
         turn: nan_turn,
@@ -358,4 +358,102 @@ fn the_trim_runs_on_the_kernels_only_for_the_aircraft_they_were_generated_for() 
     for c in [level, climb, turn, side] {
         assert!(trim(&gac, &c, &opts).is_ok(), "{c:?}");
     }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn zero_state_space(
+    _: &[f64; 9],
+    _: &[f64; 9],
+    _: &[f64; 4],
+    _: f64,
+    m: &mut [f64; 81],
+    k: &mut [f64; 81],
+    u: &mut [f64; 36],
+    a: &mut [f64; 81],
+    b: &mut [f64; 36],
+) -> i32 {
+    for (i, v) in m.iter_mut().enumerate() {
+        *v = if i % 10 == 0 { 1.0 } else { 0.0 };
+    }
+    *k = [0.0; 81];
+    *u = [0.0; 36];
+    *a = [0.0; 81];
+    *b = [0.0; 36];
+    0
+}
+
+#[allow(clippy::too_many_arguments)]
+fn failing_state_space(
+    _: &[f64; 9],
+    _: &[f64; 9],
+    _: &[f64; 4],
+    _: f64,
+    m: &mut [f64; 81],
+    _: &mut [f64; 81],
+    _: &mut [f64; 36],
+    _: &mut [f64; 81],
+    _: &mut [f64; 36],
+) -> i32 {
+    m[0] = f64::NAN;
+    1
+}
+
+/// The sweep linearizes by the generated state space when the aircraft
+/// fits it: a state space of `A = 0` gives zero eigenvalues; one that
+/// reports a non-finite entry falls back to the generic linearization
+/// (the generic eigenvalues); with the mass changed it is not used.
+#[test]
+fn the_sweep_runs_on_the_generated_state_space_only_for_its_aircraft() {
+    use flightlin::analysis::sweep::{sweep, Range, SweepPoint};
+    let ac = load("aircraft/trainer.toml").unwrap();
+    let speeds = Range {
+        start: 50.0,
+        stop: 60.0,
+        count: 2,
+    };
+    let alts = Range {
+        start: 0.0,
+        stop: 1000.0,
+        count: 2,
+    };
+    let run = |a: &NonlinearAircraft<_>| {
+        let mut rows: Vec<SweepPoint> = Vec::new();
+        sweep(a, &speeds, &alts, true, 2, |r: &[SweepPoint]| {
+            rows.extend_from_slice(r);
+            Ok(())
+        })
+        .unwrap();
+        rows.iter()
+            .map(|p| {
+                let r = p.result.as_ref().unwrap();
+                r.longitudinal
+                    .iter()
+                    .chain(&r.lateral)
+                    .fold(0.0f64, |m, e| m.max(e.0.hypot(e.1)))
+            })
+            .collect::<Vec<f64>>()
+    };
+    let generic = run(&trainer_aircraft(&ac));
+    assert!(generic.iter().all(|m| *m > 1e-3), "{generic:?}");
+    let mut gac = trainer_aircraft(&ac);
+    let k = gac.aero.kernels.unwrap();
+    gac.aero.kernels = Some(GeneratedKernels {
+        state_space: zero_state_space,
+        ..k
+    });
+    assert!(run(&gac).iter().all(|m| *m == 0.0));
+    gac.aero.kernels = Some(GeneratedKernels {
+        state_space: failing_state_space,
+        ..k
+    });
+    let fallback = run(&gac);
+    for (a, b) in fallback.iter().zip(&generic) {
+        assert!((a - b).abs() <= 1e-9 * b, "{a} against {b}");
+    }
+    gac.aero.kernels = Some(GeneratedKernels {
+        state_space: zero_state_space,
+        ..k
+    });
+    gac.mass.m += 1e-3;
+    assert!(run(&gac).iter().all(|m| *m > 1e-3));
 }

@@ -63,12 +63,12 @@ pub trait ModelChecks {
         Vec::new()
     }
 
-    /// Generated trim equations of the whole aircraft, in the unknowns of
-    /// a trim ([`TrimKernels`]), which the trim uses instead of dual
-    /// numbers over the generic model when the aircraft's mass properties
-    /// and gravity are those the kernels were generated for. None by
-    /// default.
-    fn trim_kernels(&self) -> Option<&TrimKernels> {
+    /// Generated functions of the whole aircraft ([`GeneratedKernels`]):
+    /// the trim equations in the unknowns of a trim, which the trim uses
+    /// instead of dual numbers over the generic model, and the state-space
+    /// form, which the sweep uses, when the aircraft's mass properties and
+    /// gravity are those they were generated for. None by default.
+    fn generated_kernels(&self) -> Option<&GeneratedKernels> {
         None
     }
 }
@@ -86,8 +86,8 @@ impl<T: ModelChecks> ModelChecks for &T {
     fn traced_domain(&self, air: &AirData<Sym>) -> Vec<TracedBound> {
         (**self).traced_domain(air)
     }
-    fn trim_kernels(&self) -> Option<&TrimKernels> {
-        (**self).trim_kernels()
+    fn generated_kernels(&self) -> Option<&GeneratedKernels> {
+        (**self).generated_kernels()
     }
 }
 
@@ -109,14 +109,30 @@ pub type TrimTurnFn = fn(&[f64; 6], &[f64; 4], &mut [f64; 6]) -> i32;
 /// 6, column-major).
 pub type TrimTurnJacobianFn = fn(&[f64; 6], &[f64; 4], &mut [f64; 6], &mut [f64; 36]) -> i32;
 
-/// Generated trim equations of one aircraft (`flightlin codegen`: the
-/// trim's own generic equations, (2.36a-f) scaled to accelerations with
-/// the level and turn constraints, traced in the trim's unknowns), and the
-/// mass properties and gravity they were generated with: the trim uses
-/// them only for an aircraft with exactly these (a changed mass falls back
-/// to dual numbers over the generic model).
+/// `NAME::state_space`: `M`, `K`, `U`, `A = -M^-1 K`, `B = M^-1 U` (2.42),
+/// (2.103), column-major, at `(x', x, u; rho)`; 0, or 1 if an output is not
+/// finite.
+pub type StateSpaceFn = fn(
+    &[f64; 9],
+    &[f64; 9],
+    &[f64; 4],
+    f64,
+    &mut [f64; 81],
+    &mut [f64; 81],
+    &mut [f64; 36],
+    &mut [f64; 81],
+    &mut [f64; 36],
+) -> i32;
+
+/// Generated functions of one aircraft (`flightlin codegen`) that the
+/// crate's analyses run on: the trim equations (the trim's own generic
+/// equations, (2.36a-f) scaled to accelerations with the level and turn
+/// constraints, traced in the trim's unknowns) and the state-space form
+/// (for the sweep), with the mass properties and gravity they were
+/// generated with: they are used only for an aircraft with exactly these
+/// (a changed mass falls back to dual numbers over the generic model).
 #[derive(Debug, Clone, Copy)]
-pub struct TrimKernels {
+pub struct GeneratedKernels {
     /// Mass properties the kernels were generated with (kg, kg m^2).
     pub mass: crate::model::rigid_body::MassProperties,
     /// Gravity the kernels were generated with (m/s^2).
@@ -124,12 +140,14 @@ pub struct TrimKernels {
     /// Straight flight (level or at a flight-path angle): `U' = W' = q' =
     /// 0` in `(alpha, de, dT)`, wings level, no sideslip.
     pub level: TrimLevelFn,
-    /// [`TrimKernels::level`] with its Jacobian.
+    /// [`GeneratedKernels::level`] with its Jacobian.
     pub level_jacobian: TrimLevelJacobianFn,
     /// The reduced coordinated turn of given rate.
     pub turn: TrimTurnFn,
-    /// [`TrimKernels::turn`] with its Jacobian.
+    /// [`GeneratedKernels::turn`] with its Jacobian.
     pub turn_jacobian: TrimTurnJacobianFn,
+    /// `M`, `K`, `U`, `A`, `B` in one call (column-major).
+    pub state_space: StateSpaceFn,
 }
 
 /// The lowest airspeed (m/s) at which the build-up's air data are used:

@@ -151,8 +151,8 @@ mod thrust;
 
 pub use aircraft::NonlinearAircraft;
 pub use checks::{
-    check_air_data, ControlLimits, ModelChecks, TracedBound, TrimKernels, TrimLevelFn,
-    TrimLevelJacobianFn, TrimTurnFn, TrimTurnJacobianFn, MAX_AIRSPEED, MIN_AIRSPEED,
+    check_air_data, ControlLimits, GeneratedKernels, ModelChecks, StateSpaceFn, TracedBound,
+    TrimLevelFn, TrimLevelJacobianFn, TrimTurnFn, TrimTurnJacobianFn, MAX_AIRSPEED, MIN_AIRSPEED,
 };
 pub use tables::{OutOfRangePolicy, Table, Table1, Table2};
 pub use terms::{Coefficient, Drag, Term, Variable, MAX_POWER, N_VARIABLES};

@@ -6,6 +6,7 @@
 use super::eigenvalues::{blocks, eigenvalues_with};
 use super::grid::{PointResult, Range, SweepPoint};
 use crate::aero::buildup::{ModelChecks, NonlinearAircraft};
+use crate::analysis::codegen::generated::{state_space_into, zero_linearization};
 use crate::analysis::linearize::linearize_rigid_fast;
 use crate::analysis::trim::{trim_in, FlightCondition, TrimOptions, TrimPoint, TrimResult};
 use crate::error::{Error, Result};
@@ -84,7 +85,21 @@ pub fn sweep_point_near_in<A: AeroModel + ModelChecks, M: Atmosphere>(
         ..TrimOptions::default()
     };
     let t = trim_in(ac, &FlightCondition::level(v, h), &opts, atm)?;
-    let lin = linearize_rigid_fast(&ac.in_air(t.air), &t.state, &t.controls)?;
+    // the generated state space when the model has one for this aircraft
+    // (a non-finite entry: the generic linearization, with its typed error)
+    let generated = ac
+        .aero
+        .generated_kernels()
+        .filter(|k| k.mass == ac.mass && k.g == ac.g)
+        .and_then(|k| {
+            let mut lin = zero_linearization();
+            let bad = state_space_into(k.state_space, t.air.rho, &t.state, &t.controls, &mut lin);
+            (bad.ok() == Some(false)).then_some(lin)
+        });
+    let lin = match generated {
+        Some(lin) => lin,
+        None => linearize_rigid_fast(&ac.in_air(t.air), &t.state, &t.controls)?,
+    };
     let (lon, lat) = blocks(&lin.a);
     let p = PointResult {
         alpha: t.alpha,

@@ -73,7 +73,13 @@ fn warm_shifts(g: &[(f64, f64); 4], x: f64, y: f64, w: f64, t: f64) -> Option<(f
     } else {
         [(pm, (-d).sqrt()), (pm, -(-d).sqrt())]
     };
-    let dist = |a: (f64, f64), b: (f64, f64)| (a.0 - b.0).hypot(a.1 - b.1);
+    // squared distances (only compared; `hypot` was a tenth of the sweep):
+    // equal in order to the distances wherever the squares are finite,
+    // which a finite guess and shift give below about 1e154
+    let dist = |a: (f64, f64), b: (f64, f64)| {
+        let (x, y) = (a.0 - b.0, a.1 - b.1);
+        x * x + y * y
+    };
     let shifted = g.map(|(re, im)| (re - t, im));
     let mut best: Option<(usize, usize, f64)> = None;
     for (k, &gk) in shifted.iter().enumerate() {
@@ -377,12 +383,24 @@ fn hqr4(m: &Matrix4<f64>, guess: Option<&[(f64, f64); 4]>) -> Option<[(f64, f64)
 }
 
 fn conjugate4(mut v: [(f64, f64); 4]) -> [(f64, f64); 4] {
-    let scale = v.iter().map(|(r, i)| r.hypot(*i)).fold(1e-300, f64::max);
+    // moduli by their squares where those are finite and normal (no
+    // `hypot` calls: they were a tenth of the sweep), else by `hypot`
+    let abs2 = |(r, i): (f64, f64)| r * r + i * i;
+    let big = v.iter().map(|x| abs2(*x)).fold(0.0, f64::max);
+    let squares = big.is_finite() && big > 1e-290;
+    let modulus = |x: (f64, f64)| {
+        if squares {
+            abs2(x).sqrt()
+        } else {
+            x.0.hypot(x.1)
+        }
+    };
+    let scale = v.iter().map(|x| modulus(*x)).fold(1e-300, f64::max);
     for x in v.iter_mut() {
         if x.1.abs() <= 1e-13 * scale {
             x.1 = 0.0;
         }
-        if x.0.hypot(x.1) <= 1e-14 * scale {
+        if modulus(*x) <= 1e-14 * scale {
             *x = (0.0, 0.0);
         }
     }
@@ -393,7 +411,12 @@ fn conjugate4(mut v: [(f64, f64); 4]) -> [(f64, f64); 4] {
             let mut bd = f64::INFINITY;
             for (b, w) in v.iter().enumerate() {
                 if b != a && w.1 < 0.0 {
-                    let d = (v[a].0 - w.0).hypot(v[a].1 + w.1);
+                    let (dx, dy) = (v[a].0 - w.0, v[a].1 + w.1);
+                    let d = if squares {
+                        dx * dx + dy * dy
+                    } else {
+                        dx.hypot(dy)
+                    };
                     if d < bd {
                         bd = d;
                         best = Some(b);

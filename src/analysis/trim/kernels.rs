@@ -1,4 +1,4 @@
-//! Generated trim equations ([`TrimKernels`]): the two setups they are
+//! Generated trim equations ([`GeneratedKernels`]): the two setups they are
 //! traced from (straight flight in `(alpha, de, dT)`, the reduced
 //! coordinated turn in `(alpha, beta, dT, de, da, dr)`), the generic
 //! equations of each in the kernels' argument order for tracing
@@ -7,7 +7,7 @@
 
 use super::condition::{Constraint, TrimPoint, TrimVariable};
 use super::equations::{equations, equations_and_rows, Evaluated, Params, RowScale, Rule, Setup};
-use crate::aero::buildup::TrimKernels;
+use crate::aero::buildup::GeneratedKernels;
 use crate::analysis::linearize::values;
 use crate::error::Result;
 use crate::model::aerodynamics::{AeroModel, Ambient};
@@ -232,7 +232,7 @@ impl<const K: usize, const P: usize, const KK: usize, const N: usize> TrimEquati
 }
 
 /// Whether the kernels were generated for this aircraft's numbers.
-fn kernels_fit<A>(k: &TrimKernels, ac: &RigidAircraft<&A>) -> bool {
+fn kernels_fit<A>(k: &GeneratedKernels, ac: &RigidAircraft<&A>) -> bool {
     k.mass == ac.mass && k.g == ac.g
 }
 
@@ -240,7 +240,7 @@ fn kernels_fit<A>(k: &TrimKernels, ac: &RigidAircraft<&A>) -> bool {
 /// for this aircraft: the setup of straight flight with every fixed
 /// quantity zero (`psi` enters no equation).
 pub(super) fn level_kernel<A, const N: usize>(
-    k: &TrimKernels,
+    k: &GeneratedKernels,
     ac: &RigidAircraft<&A>,
     setup: &Setup<N>,
     par: &Params<f64>,
@@ -273,7 +273,7 @@ pub(super) fn level_kernel<A, const N: usize>(
 /// The turn kernel when it computes the equations of `setup` at `par` for
 /// this aircraft: the reduced coordinated turn at zero Euler pitch rate.
 pub(super) fn turn_kernel<A, const N: usize>(
-    k: &TrimKernels,
+    k: &GeneratedKernels,
     ac: &RigidAircraft<&A>,
     setup: &Setup<N>,
     par: &Params<f64>,

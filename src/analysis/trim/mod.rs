@@ -215,7 +215,15 @@ fn solve<A: AeroModel + ModelChecks, M: Atmosphere, const N: usize>(
     for i in 0..N {
         z0[i] = par.base.get(setup.free[i]);
     }
-    let solved = newton(&rigid, &sc, setup, par, z0, opts, ac.aero.trim_kernels())?;
+    let solved = newton(
+        &rigid,
+        &sc,
+        setup,
+        par,
+        z0,
+        opts,
+        ac.aero.generated_kernels(),
+    )?;
     finish(
         ac,
         &rigid,

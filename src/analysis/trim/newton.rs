@@ -7,7 +7,7 @@ use super::equations::{Evaluated, Params, RowScale, Setup};
 use super::kernels::{level_kernel, turn_kernel, DualEquations, TrimEquations};
 use super::linear_solve::{solve_keeping, solve_linear, Factors, ROW_WIDTH};
 use super::{Convergence, TrimOptions};
-use crate::aero::buildup::TrimKernels;
+use crate::aero::buildup::GeneratedKernels;
 use crate::analysis::linearize::all_finite;
 use crate::error::{Error, Result};
 use crate::model::aerodynamics::AeroModel;
@@ -84,7 +84,7 @@ pub(super) fn newton<A: AeroModel, const N: usize>(
     par: &Params<f64>,
     z0: SVector<f64, N>,
     opts: &TrimOptions,
-    kernels: Option<&TrimKernels>,
+    kernels: Option<&GeneratedKernels>,
 ) -> Result<Solved<N>> {
     if let Some(k) = kernels {
         if let Some(e) = level_kernel(k, ac, setup, par) {

@@ -17,7 +17,7 @@
 #[rustfmt::skip]
 pub mod trainer;
 
-use crate::aero::buildup::{ModelChecks, TracedBound, TrimKernels};
+use crate::aero::buildup::{GeneratedKernels, ModelChecks, TracedBound};
 use crate::analysis::linearize::{
     diagnose_mass_matrix, reference_xdot, ImplicitSystem, Linearization,
 };
@@ -35,18 +35,7 @@ pub type ResidualFn = fn(&[f64; 9], &[f64; 9], &[f64; 4], f64, &mut [f64; 9]) ->
 /// modules are generated) at `(x', x, u; rho)`.
 pub type JacobiansFn =
     fn(&[f64; 9], &[f64; 9], &[f64; 4], f64, &mut [f64; 81], &mut [f64; 81], &mut [f64; 36]) -> i32;
-/// `NAME::state_space`: `M`, `K`, `U`, `A`, `B` (column-major).
-pub type StateSpaceFn = fn(
-    &[f64; 9],
-    &[f64; 9],
-    &[f64; 4],
-    f64,
-    &mut [f64; 81],
-    &mut [f64; 81],
-    &mut [f64; 36],
-    &mut [f64; 81],
-    &mut [f64; 36],
-) -> i32;
+pub use crate::aero::buildup::StateSpaceFn;
 /// `NAME::domain`: 0 inside the model's domain, else the code of the bound
 /// violated (listed in the module's header).
 pub type DomainFn = fn(&[f64; 9], &[f64; 4], f64) -> i32;
@@ -99,17 +88,18 @@ pub fn trainer_functions() -> GeneratedFunctions {
     }
 }
 
-/// The trim kernels of the checked-in `trainer` ([`trainer`]), with the
+/// The trim kernels and state space of the checked-in `trainer` ([`trainer`]), with the
 /// mass properties and gravity it was generated with.
-pub fn trainer_kernels() -> TrimKernels {
+pub fn trainer_kernels() -> GeneratedKernels {
     let [m, jx, jy, jz, jxz] = trainer::MASS;
-    TrimKernels {
+    GeneratedKernels {
         mass: crate::model::rigid_body::MassProperties { m, jx, jy, jz, jxz },
         g: trainer::G,
         level: trainer::trim_level,
         level_jacobian: trainer::trim_level_jacobian,
         turn: trainer::trim_turn,
         turn_jacobian: trainer::trim_turn_jacobian,
+        state_space: trainer::state_space,
     }
 }
 
@@ -133,6 +123,52 @@ fn tall(m: &mut SMatrix<f64, 9, 4>) -> Option<&mut [f64; 36]> {
 
 fn arr<const N: usize, D: Scalar>(v: &SVector<D, N>) -> [f64; N] {
     std::array::from_fn(|i| v[i].re())
+}
+
+/// A linearization of the 9-state aircraft with every matrix zero, for
+/// [`state_space_into`] to fill.
+pub fn zero_linearization() -> Linearization<N_STATES, 4> {
+    Linearization {
+        states: state::NAMES,
+        inputs: input::NAMES,
+        m: SMatrix::zeros(),
+        k: SMatrix::zeros(),
+        u: SMatrix::zeros(),
+        a: SMatrix::zeros(),
+        b: SMatrix::zeros(),
+    }
+}
+
+/// The linearization at `(x0, u0)` by a generated `state_space` at density
+/// `rho` (kg/m^3), with the reference derivative of [`reference_xdot`],
+/// into `lin`: `M`, `K`, `U`, `A`, `B` (2.42), (2.103); `Ok(true)` when an
+/// entry is not finite (then the caller explains or falls back). The
+/// generated code writes straight into the result's matrices
+/// (column-major, nalgebra's storage): no copy of the 2.5 kB (returning a
+/// filled result by value cost W1 200 ns).
+///
+/// [`Error::EulerSingularity`] at `cos(theta0) = 0`.
+#[inline(always)]
+pub fn state_space_into(
+    f: StateSpaceFn,
+    rho: f64,
+    x0: &SVector<f64, N_STATES>,
+    u0: &SVector<f64, 4>,
+    lin: &mut Linearization<N_STATES, 4>,
+) -> Result<bool> {
+    let xd0 = reference_xdot(x0)?;
+    let (xd, x, u) = (arr(&xd0), arr(x0), arr(u0));
+    let bad = match (
+        square(&mut lin.m),
+        square(&mut lin.k),
+        tall(&mut lin.u),
+        square(&mut lin.a),
+        tall(&mut lin.b),
+    ) {
+        (Some(m), Some(k), Some(uu), Some(a), Some(b)) => f(&xd, &x, &u, rho, m, k, uu, a, b),
+        _ => 1,
+    };
+    Ok(bad != 0)
 }
 
 impl GeneratedModel {
@@ -179,33 +215,9 @@ impl GeneratedModel {
         x0: &SVector<f64, N_STATES>,
         u0: &SVector<f64, 4>,
     ) -> Result<Linearization<N_STATES, 4>> {
-        let xd0 = reference_xdot(x0)?;
-        let (xd, x, u) = (arr(&xd0), arr(x0), arr(u0));
-        // the generated code writes straight into the result's matrices
-        // (column-major, nalgebra's storage): no copy of the 2.5 kB
-        let mut lin = Linearization {
-            states: state::NAMES,
-            inputs: input::NAMES,
-            m: SMatrix::zeros(),
-            k: SMatrix::zeros(),
-            u: SMatrix::zeros(),
-            a: SMatrix::zeros(),
-            b: SMatrix::zeros(),
-        };
-        let bad = match (
-            square(&mut lin.m),
-            square(&mut lin.k),
-            tall(&mut lin.u),
-            square(&mut lin.a),
-            tall(&mut lin.b),
-        ) {
-            (Some(m), Some(k), Some(uu), Some(a), Some(b)) => {
-                (self.functions.state_space)(&xd, &x, &u, self.rho, m, k, uu, a, b)
-            }
-            _ => 1,
-        };
-        if bad != 0 {
-            return Err(self.explain(&x, &u, &lin));
+        let mut lin = zero_linearization();
+        if state_space_into(self.functions.state_space, self.rho, x0, u0, &mut lin)? {
+            return Err(self.explain(&arr(x0), &arr(u0), &lin));
         }
         Ok(lin)
     }
@@ -306,8 +318,9 @@ pub struct GeneratedAero<C> {
     pub functions: GeneratedFunctions,
     /// The domain checks and one-sided notes ([`ModelChecks`]).
     pub checks: C,
-    /// The generated trim kernels, if any ([`ModelChecks::trim_kernels`]).
-    pub trim: Option<TrimKernels>,
+    /// The generated kernels (trim equations, state space), if any
+    /// ([`ModelChecks::generated_kernels`]).
+    pub kernels: Option<GeneratedKernels>,
 }
 
 impl<C> AeroModel for GeneratedAero<C> {
@@ -379,8 +392,8 @@ impl<C: ModelChecks> ModelChecks for GeneratedAero<C> {
     fn traced_domain(&self, air: &AirData<Sym>) -> Vec<TracedBound> {
         self.checks.traced_domain(air)
     }
-    fn trim_kernels(&self) -> Option<&TrimKernels> {
-        self.trim.as_ref()
+    fn generated_kernels(&self) -> Option<&GeneratedKernels> {
+        self.kernels.as_ref()
     }
 }
 
@@ -399,7 +412,7 @@ pub fn trainer_aircraft(
         aero: GeneratedAero {
             functions: trainer_functions(),
             checks: ac.aero.clone(),
-            trim: Some(trainer_kernels()),
+            kernels: Some(trainer_kernels()),
         },
         limits: ac.limits,
         g: ac.g,
