@@ -4,7 +4,7 @@
 //! of a converged trim ([`finish`]).
 
 use super::equations::{
-    climb_rate_trig, point_of, side_load_from_row, Evaluated, Params, RowScale, Setup,
+    climb_rate_trig, equations_and_rows, side_load_from_row, Evaluated, Params, RowScale, Setup,
 };
 use super::newton::Solved;
 #[cfg(doc)]
@@ -15,8 +15,8 @@ use crate::aero::stability_derivatives::Reference;
 use crate::analysis::linearize::{linearize_aircraft, Linearization};
 use crate::error::{Error, Result};
 use crate::model::aerodynamics::{AeroModel, AirData, Ambient, N_CONTROLS};
-use crate::model::equations::{residual, row, InputVector, RigidAircraft, StateVector, N_STATES};
-use crate::model::kinematics::{check_theta, EulerTrig};
+use crate::model::equations::{row, InputVector, RigidAircraft, StateVector, N_STATES};
+use crate::model::kinematics::check_theta;
 use crate::model::scalar::sin_cos;
 use nalgebra::Vector3;
 
@@ -273,20 +273,10 @@ pub(super) fn finish<A: AeroModel + ModelChecks, const N: usize>(
         rows: f,
     } = match solved.last {
         Some(e) => e,
-        None => {
-            let p = point_of(setup, par, ac.g, &solved.z);
-            let trig = EulerTrig::of(&p.euler());
-            let (x, xd, u) = p.state_with(&trig);
-            let rows = sc.apply(&residual(rigid, &xd, &x, &u));
-            Evaluated {
-                point: p,
-                x,
-                xd,
-                u,
-                trig,
-                rows,
-            }
-        }
+        // the evaluation Newton's value steps make (the same state, with
+        // the sines and cosines of the attitude computed once, or from the
+        // reduced turn's closed form)
+        None => equations_and_rows(rigid, sc, setup, par, &solved.z).1,
     };
     let mut res = Residuals::new();
     for i in 0..N_STATES {
