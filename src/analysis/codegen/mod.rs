@@ -29,6 +29,10 @@
 //! int NAME_actions_jacobian(const double xdot[9], const double x[9], const double u[4], double rho,
 //!                           double FM[6], double J[84]);
 //! int NAME_domain(const double x[9], const double u[4], double rho);
+//! int NAME_trim_level(const double z[3], const double p[3], double r[3]);
+//! int NAME_trim_level_jacobian(const double z[3], const double p[3], double r[3], double J[9]);
+//! int NAME_trim_turn(const double z[6], const double p[4], double r[6]);
+//! int NAME_trim_turn_jacobian(const double z[6], const double p[4], double r[6], double J[36]);
 //! ```
 //!
 //! (in Rust `NAME::residual(&xdot, &x, &u, rho, &mut f)` and so on, over
@@ -37,6 +41,11 @@
 //! kg/m^3, matrices row-major. The first three return 0, or 1 when an
 //! output is not finite; `NAME_domain` returns 0 inside the model's domain
 //! or the code of the first bound violated, listed at the top of the file.
+//! The trim functions are the trim's scaled equations in its unknowns
+//! ([`crate::analysis::trim::kernels`], traced by [`trace::trace_trim`]):
+//! level `z = (alpha, de, dT)`, `p = (V, gamma, rho)`; coordinated turn `z
+//! = (alpha, beta, dT, de, da, dr)`, `p = (V, gamma, rho, psi')`; with
+//! their Jacobians `dr/dz`.
 
 pub mod blocks;
 pub mod generated;
