@@ -25,7 +25,7 @@
 //! the README are measured in the `perf` profile (`Cargo.toml`: one code
 //! generation unit, fat link-time optimisation); CI runs the quick mode in
 //! the release profile its tests were built in.
-//! `--profile W1|W1_gen|W2|W2_gen|W3|W3_gen|W4` runs one workload in a loop for 5 s (for a
+//! `--profile W1|W1_gen|W2|W2_gen|W3|W3_gen|W4|W4_gen` runs one workload in a loop for 5 s (for a
 //! profiler), `--profile W2 --calls N` exactly N times (for instruction
 //! counts).
 
@@ -161,10 +161,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                             stop: 4000.0,
                             count: 10,
                         };
-                        black_box(sweep(&ac, &r, &h, true, 1, |rows| {
+                        let rows = |rows: &[flightlin::analysis::sweep::SweepPoint]| {
                             black_box(rows);
                             Ok(())
-                        })?);
+                        };
+                        if w == "W4_gen" {
+                            black_box(sweep(&gac, &r, &h, true, 1, rows)?);
+                        } else {
+                            black_box(sweep(&ac, &r, &h, true, 1, rows)?);
+                        }
                     }
                 }
             }

@@ -293,10 +293,12 @@ fn hqr4(m: &Matrix4<f64>, guess: Option<&[(f64, f64); 4]>) -> Option<[(f64, f64)
                         p = (r * s - w) / a[m + 1][m] + a[m][m + 1];
                         q = a[m + 1][m + 1] - z - r - s;
                         r = a[m + 2][m + 1];
-                        let s = p.abs() + q.abs() + r.abs();
-                        p /= s;
-                        q /= s;
-                        r /= s;
+                        // scaled by one reciprocal (three divisions were
+                        // a fifth of the iteration's latency)
+                        let s = 1.0 / (p.abs() + q.abs() + r.abs());
+                        p *= s;
+                        q *= s;
+                        r *= s;
                         if m == l {
                             break;
                         }
@@ -323,9 +325,10 @@ fn hqr4(m: &Matrix4<f64>, guess: Option<&[(f64, f64); 4]>) -> Option<[(f64, f64)
                             }
                             x = p.abs() + q.abs() + r.abs();
                             if x != 0.0 {
-                                p /= x;
-                                q /= x;
-                                r /= x;
+                                let ix = 1.0 / x;
+                                p *= ix;
+                                q *= ix;
+                                r *= ix;
                             }
                         }
                         let s = sign((p * p + q * q + r * r).sqrt(), p);
@@ -338,11 +341,12 @@ fn hqr4(m: &Matrix4<f64>, guess: Option<&[(f64, f64); 4]>) -> Option<[(f64, f64)
                                 a[k][k - 1] = -s * x;
                             }
                             p += s;
-                            x = p / s;
-                            y = q / s;
-                            z = r / s;
-                            q /= p;
-                            r /= p;
+                            let (is, ip) = (1.0 / s, 1.0 / p);
+                            x = p * is;
+                            y = q * is;
+                            z = r * is;
+                            q *= ip;
+                            r *= ip;
                             for j in k..=n {
                                 p = a[k][j] + q * a[k + 1][j];
                                 if k != n - 1 {
