@@ -10,10 +10,15 @@
 //! * W5: largest relative difference of `A`, `B` against a second, explicit
 //!   derivation (`linearize::state_space_explicit`);
 //! * `W1_gen_ns`: W1 on the generated trainer (`flightlin codegen`, checked
-//!   in as `analysis::codegen::generated::trainer`): one straight-line call;
+//!   in as `analysis::codegen::generated::trainer`): one straight-line call
+//!   returning a new result; `W1_gen_into_ns` the same into a result the
+//!   caller keeps (`state_space_into`, as the peer's harness preallocates);
 //!   `W2_gen_ns`, `W3_gen_ns`, `W4_gen_s` (warm chains): the same trims and
-//!   sweep with the build-up's actions from the generated code
-//!   (`generated::trainer_aircraft`);
+//!   sweep on `generated::trainer_aircraft` (Newton on the generated trim
+//!   kernels, the sweep's A and B from the generated state space);
+//!   `W2_gen_bare_ns`, `W3_gen_bare_ns`: the same Newton on the kernels
+//!   alone (`trim::kernels::solve_level`, `solve_turn`: no checks of the
+//!   solution, no report, as the peer's harness), the ISA density included;
 //! * `residual_ns`: one `f64` evaluation of the residual, the floor;
 //! * `symbolic_ms`: the symbolic derivation of both chapter forms (all 100
 //!   entries of `M`, `K`, `U`, in the normal form and the groups).
@@ -25,7 +30,7 @@
 //! the README are measured in the `perf` profile (`Cargo.toml`: one code
 //! generation unit, fat link-time optimisation); CI runs the quick mode in
 //! the release profile its tests were built in.
-//! `--profile W1|W1_gen|W2|W2_gen|W3|W3_gen|W4|W4_gen` runs one workload in a loop for 5 s (for a
+//! `--profile W1|W1_gen|W2|W2_gen|W2_bare|W3|W3_gen|W4|W4_gen` runs one workload in a loop for 5 s (for a
 //! profiler), `--profile W2 --calls N` exactly N times (for instruction
 //! counts).
 
@@ -146,6 +151,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                         let r = trim(black_box(&gac), black_box(&w2c), black_box(&opts));
                         black_box(&r);
                     }
+                    "W2_bare" => {
+                        let k = gac.aero.kernels.expect("kernels");
+                        let rho = flightlin::model::atmosphere::density(black_box(1000.0f64));
+                        let r = flightlin::analysis::trim::kernels::solve_level(
+                            black_box(&k),
+                            [black_box(60.0), 0.0, rho],
+                            [0.0, 0.0, 0.5],
+                            black_box(&opts),
+                        );
+                        black_box(&r);
+                    }
                     "W3_gen" => {
                         let r = trim(black_box(&gac), black_box(&w3c), black_box(&opts));
                         black_box(&r);
@@ -211,6 +227,25 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         n,
         batches,
     );
+    // the same into a result the caller keeps (`state_space_into`: the
+    // generated call fills its matrices; no new 2.5 kB result to zero), as
+    // an optimisation loop would call it and as the peer's harness calls
+    // CasADi's function with preallocated outputs
+    let mut kept = flightlin::analysis::codegen::generated::zero_linearization();
+    let w1_gen_into_ns = median_ns(
+        || {
+            let bad = flightlin::analysis::codegen::generated::state_space_into(
+                gen.functions.state_space,
+                black_box(gen.rho),
+                black_box(&x0),
+                black_box(&u0),
+                &mut kept,
+            );
+            black_box((&bad, &kept));
+        },
+        n,
+        batches,
+    );
     // every input of a timed trim goes through `black_box`: the options
     // are built from constants here, and with them visible to the
     // optimizer the W3 figure moved by 20 % with the shape of the timing
@@ -249,6 +284,41 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let w3_gen_ns = median_ns(
         || {
             let r = trim(black_box(&gac), black_box(&w3c), black_box(&opts));
+            black_box(&r);
+        },
+        n / 8,
+        batches,
+    );
+
+    // W2, W3 solved on the generated kernels alone (`trim::kernels::
+    // solve_level`, `solve_turn`): the same Newton without the trim's
+    // checks and report, as the peer's harness runs CasADi's functions (the
+    // ISA density at the altitude inside the timed call, as the peer's
+    // `trim2` computes it)
+    let kernels = gac.aero.kernels.expect("the generated trainer has kernels");
+    let w2_gen_bare_ns = median_ns(
+        || {
+            let rho = flightlin::model::atmosphere::density(black_box(1000.0f64));
+            let r = flightlin::analysis::trim::kernels::solve_level(
+                black_box(&kernels),
+                [black_box(60.0), 0.0, rho],
+                [0.0, 0.0, 0.5],
+                black_box(&opts),
+            );
+            black_box(&r);
+        },
+        n / 4,
+        batches,
+    );
+    let w3_gen_bare_ns = median_ns(
+        || {
+            let rho = flightlin::model::atmosphere::density(black_box(1000.0f64));
+            let r = flightlin::analysis::trim::kernels::solve_turn(
+                black_box(&kernels),
+                [black_box(60.0), 0.0, rho, 0.1],
+                [0.0, 0.0, 0.5, 0.0, 0.0, 0.0],
+                black_box(&opts),
+            );
             black_box(&r);
         },
         n / 8,
@@ -326,10 +396,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             serde_json::json!({
                 "W1_ns": w1_ns,
                 "W1_gen_ns": w1_gen_ns,
+                "W1_gen_into_ns": w1_gen_into_ns,
                 "W2_ns": w2_ns,
                 "W2_gen_ns": w2_gen_ns,
+                "W2_gen_bare_ns": w2_gen_bare_ns,
                 "W3_ns": w3_ns,
                 "W3_gen_ns": w3_gen_ns,
+                "W3_gen_bare_ns": w3_gen_bare_ns,
                 "W4_s": w4_s,
                 "W4_gen_s": w4_gen_s,
                 "W4_cold_s": w4_cold_s,
@@ -355,6 +428,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             "W1 generated trainer    {w1_gen_ns:>10.1} ns   ({:.2} x generic W1)",
             w1_gen_ns / w1_ns
         );
+        println!(
+            "W1 generated, kept out {w1_gen_into_ns:>10.1} ns   (state_space_into a kept result)"
+        );
         println!("W2 level trim           {w2_ns:>10.1} ns   ({} iterations; alpha {:.15e}, de {:.15e}, dT {:.15e})",
             t2.iterations, t2.alpha, t2.controls[1], t2.controls[0]);
         println!(
@@ -362,7 +438,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             t3.iterations
         );
         println!("W2 generated trainer    {w2_gen_ns:>10.1} ns");
+        println!("W2 generated, bare      {w2_gen_bare_ns:>10.1} ns   (kernels::solve_level)");
         println!("W3 generated trainer    {w3_gen_ns:>10.1} ns");
+        println!("W3 generated, bare      {w3_gen_bare_ns:>10.1} ns   (kernels::solve_turn)");
         println!("W4 generated trainer    {w4_gen_s:>10.4} s");
         println!("W4 sweep {grid}x{grid} warm     {w4_s:>10.4} s    ({:.0} points/s, {w4_trimmed} trimmed, {threads} threads)", points / w4_s);
         println!("W4 sweep {grid}x{grid} cold     {w4_cold_s:>10.4} s    ({:.0} points/s, {w4_cold_trimmed} trimmed)", points / w4_cold_s);

@@ -220,6 +220,12 @@ impl<const NX: usize, const NU: usize> Linearization<NX, NU> {
 /// partial sums keep it vectorizable (it is on the hot path of the sweep).
 #[inline]
 pub(crate) fn all_finite(x: &[f64]) -> bool {
+    if x.len() < 16 {
+        // short (a trim's residual, step or Jacobian): the exponent bits of
+        // each, without the serial chain of additions below (measured: a
+        // twentieth of a level trim on generated kernels)
+        return x.iter().fold(true, |ok, v| ok & v.is_finite());
+    }
     let mut acc = [0.0f64; 8];
     let mut it = x.chunks_exact(8);
     for c in &mut it {

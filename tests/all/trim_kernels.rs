@@ -457,3 +457,67 @@ fn the_sweep_runs_on_the_generated_state_space_only_for_its_aircraft() {
     gac.mass.m += 1e-3;
     assert!(run(&gac).iter().all(|m| *m > 1e-3));
 }
+
+/// The bare kernel solves give the trim's unknowns (the same Newton on the
+/// same kernels, without the report) at level, climbing and turning
+/// conditions, and typed errors for bad parameters and a failed solve.
+#[test]
+fn the_bare_kernel_solves_equal_the_trim() {
+    use flightlin::analysis::trim::kernels::{solve_level, solve_turn};
+    use flightlin::analysis::trim::Maneuver;
+    use flightlin::model::atmosphere::density;
+    let ac = load("aircraft/trainer.toml").unwrap();
+    let gac = trainer_aircraft(&ac);
+    let k = gac.aero.kernels.unwrap();
+    let opts = TrimOptions::default();
+    for (v, h, gamma) in [
+        (60.0, 1000.0, 0.0),
+        (40.0, 0.0, 0.05),
+        (85.0, 3500.0, -0.03),
+    ] {
+        let cond = if gamma == 0.0 {
+            FlightCondition::level(v, h)
+        } else {
+            FlightCondition::climb(v, h, gamma)
+        };
+        let t = trim(&ac, &cond, &opts).unwrap();
+        let s = solve_level(&k, [v, gamma, density(h)], [0.0, 0.0, 0.5], &opts).unwrap();
+        for (a, b) in s.z.iter().zip([t.alpha, t.controls[1], t.controls[0]]) {
+            assert!((a - b).abs() <= 1e-12, "{cond:?}: {a} against {b}");
+        }
+    }
+    for (v, h, rate) in [(60.0, 1000.0, 0.1), (45.0, 500.0, -0.2)] {
+        let cond = FlightCondition::turn_rate(v, h, rate);
+        assert!(matches!(cond.maneuver, Maneuver::Turn { .. }));
+        let t = trim(&ac, &cond, &opts).unwrap();
+        let s = solve_turn(
+            &k,
+            [v, 0.0, density(h), rate],
+            [0.0, 0.0, 0.5, 0.0, 0.0, 0.0],
+            &opts,
+        )
+        .unwrap();
+        let c = t.controls;
+        for (a, b) in s.z.iter().zip([t.alpha, t.beta, c[0], c[1], c[2], c[3]]) {
+            assert!((a - b).abs() <= 1e-12, "{cond:?}: {a} against {b}");
+        }
+    }
+    let field = |e: flightlin::Error| match e {
+        flightlin::Error::OutOfRange { field, .. } => field,
+        e => panic!("{e:?}"),
+    };
+    let e = solve_level(&k, [-1.0, 0.0, 1.1], [0.0, 0.0, 0.5], &opts).unwrap_err();
+    assert_eq!(field(e), "V");
+    let e = solve_turn(&k, [60.0, 0.0, f64::NAN, 0.1], [0.0; 6], &opts).unwrap_err();
+    assert_eq!(field(e), "rho");
+    let e = solve_level(&k, [60.0, 0.0, 1.1], [0.0, f64::INFINITY, 0.5], &opts).unwrap_err();
+    assert_eq!(field(e), "start de");
+    let few = TrimOptions {
+        max_iterations: 1,
+        ..TrimOptions::default()
+    };
+    match solve_level(&k, [60.0, 0.0, 1.1], [0.0, 0.0, 0.5], &few) {
+        Err(flightlin::Error::TrimNotConverged { residual, .. }) => assert!(residual > 0.0),
+        r => panic!("{r:?}"),
+    }
+}

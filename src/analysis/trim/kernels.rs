@@ -292,3 +292,112 @@ pub(super) fn turn_kernel<A, const N: usize>(
         p: [par.speed, par.gamma, par.air.rho, par.base.turn_rate],
     })
 }
+
+/// The unknowns of a trim solved on generated kernels alone
+/// ([`solve_level`], [`solve_turn`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KernelSolution<const N: usize> {
+    /// The unknowns, in the kernel's order ([`LEVEL_UNKNOWNS`],
+    /// [`TURN_UNKNOWNS`]; rad, throttle 0..1).
+    pub z: [f64; N],
+    /// Newton iterations (chord steps counted).
+    pub iterations: usize,
+    /// Why Newton stopped (residual below the tolerance, or a vanishing
+    /// step with the residual below the stall tolerance).
+    pub converged_by: super::Convergence,
+}
+
+/// `Ok` when every parameter is finite and the airspeed and density are
+/// positive; else [`crate::Error::OutOfRange`] naming the parameter.
+fn check_parameters(names: &[&str], p: &[f64]) -> Result<()> {
+    for (name, v) in names.iter().zip(p) {
+        let positive = matches!(*name, "V" | "rho");
+        if !v.is_finite() || (positive && *v <= 0.0) {
+            return Err(crate::Error::OutOfRange {
+                field: (*name).into(),
+                value: *v,
+                reason: if positive {
+                    "must be positive and finite".into()
+                } else {
+                    "must be finite".into()
+                },
+            });
+        }
+    }
+    Ok(())
+}
+
+/// `Ok` when every start value is finite; else [`crate::Error::OutOfRange`]
+/// naming it.
+fn check_start(names: &[&str], z: &[f64]) -> Result<()> {
+    match names.iter().zip(z).find(|(_, v)| !v.is_finite()) {
+        Some((name, v)) => Err(crate::Error::OutOfRange {
+            field: format!("start {name}"),
+            value: *v,
+            reason: "must be finite".into(),
+        }),
+        None => Ok(()),
+    }
+}
+
+/// Straight flight solved on the generated level kernel alone: Newton
+/// (the trim's own: backtracking, chord steps, Levenberg-Marquardt
+/// fallback, `opts`' tolerances and iteration limit) on `NAME_trim_level`
+/// with its Jacobian, at `p = (V, gamma, rho)` (m/s, rad, kg/m^3) from
+/// `start = (alpha, de, dT)`. The bare solve of an optimisation loop: the
+/// unknowns only, with none of [`super::trim`]'s checks of the solution
+/// (angles within 90 deg, control limits, the model's domain, the other
+/// residual rows) and no report; use [`super::trim`] on the aircraft for
+/// those. `opts.start` is not read.
+///
+/// [`crate::Error::OutOfRange`] for a non-finite parameter or start value,
+/// or a non-positive airspeed or density; [`crate::Error::TrimNotConverged`]
+/// (how close it got, the worst equation) when Newton fails.
+pub fn solve_level(
+    k: &GeneratedKernels,
+    p: [f64; 3],
+    start: [f64; 3],
+    opts: &super::TrimOptions,
+) -> Result<KernelSolution<3>> {
+    check_parameters(&LEVEL_PARAMETERS, &p)?;
+    check_start(&LEVEL_UNKNOWNS, &start)?;
+    let e = KernelEquations {
+        value: k.level,
+        jacobian: k.level_jacobian,
+        p,
+    };
+    let s = super::newton::newton_on(&e, &level_setup(), SVector::from(start), opts)?;
+    Ok(KernelSolution {
+        z: s.z.into(),
+        iterations: s.iterations,
+        converged_by: s.by,
+    })
+}
+
+/// The reduced coordinated turn solved on the generated turn kernel alone,
+/// at `p = (V, gamma, rho, psi')` (m/s, rad, kg/m^3, rad/s) from `start =
+/// (alpha, beta, dT, de, da, dr)`: as [`solve_level`] (the unknowns only,
+/// no checks of the solution, no report). Bank and pitch follow from the
+/// unknowns ([`super::coordinated_turn_attitude`]).
+///
+/// Errors as [`solve_level`].
+pub fn solve_turn(
+    k: &GeneratedKernels,
+    p: [f64; 4],
+    start: [f64; 6],
+    opts: &super::TrimOptions,
+) -> Result<KernelSolution<6>> {
+    check_parameters(&TURN_PARAMETERS, &p)?;
+    check_start(&TURN_UNKNOWNS, &start)?;
+    let e = KernelEquations {
+        value: k.turn,
+        jacobian: k.turn_jacobian,
+        p,
+    };
+    let s = super::newton::newton_on(&e, &turn_setup(), SVector::from(start), opts)?;
+    Ok(KernelSolution {
+        z: s.z.into(),
+        iterations: s.iterations,
+        converged_by: s.by,
+    })
+}

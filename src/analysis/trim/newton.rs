@@ -126,6 +126,21 @@ fn dual<A: AeroModel, J: ForwardDual<N>, const N: usize, const W: usize>(
     newton_with::<_, N, W>(&eq, setup, z0, opts)
 }
 
+/// Newton on the equations `eq` of `setup` (eliminated in rows of
+/// [`ROW_WIDTH`], or `N` beyond it).
+pub(super) fn newton_on<E: TrimEquations<N>, const N: usize>(
+    eq: &E,
+    setup: &Setup<N>,
+    z0: SVector<f64, N>,
+    opts: &TrimOptions,
+) -> Result<Solved<N>> {
+    if N <= ROW_WIDTH {
+        newton_with::<_, N, ROW_WIDTH>(eq, setup, z0, opts)
+    } else {
+        newton_with::<_, N, N>(eq, setup, z0, opts)
+    }
+}
+
 /// Newton with backtracking, Levenberg-Marquardt as fallback, on the
 /// equations `eq` of `setup`, eliminated in rows of `W >= N`.
 fn newton_with<E: TrimEquations<N>, const N: usize, const W: usize>(
