@@ -398,13 +398,41 @@ fn failing_state_space(
     1
 }
 
+/// The largest eigenvalue modulus (1/s) of each point of a sweep.
+fn largest_moduli<A>(
+    a: &NonlinearAircraft<A>,
+    speeds: &flightlin::analysis::sweep::Range,
+    alts: &flightlin::analysis::sweep::Range,
+) -> Vec<f64>
+where
+    A: flightlin::model::aerodynamics::AeroModel + flightlin::aero::buildup::ModelChecks + Sync,
+{
+    use flightlin::analysis::sweep::{sweep, SweepPoint};
+    let mut rows: Vec<SweepPoint> = Vec::new();
+    sweep(a, speeds, alts, true, 2, |r: &[SweepPoint]| {
+        rows.extend_from_slice(r);
+        Ok(())
+    })
+    .unwrap();
+    rows.iter()
+        .map(|p| {
+            let r = p.result.as_ref().unwrap();
+            r.longitudinal
+                .iter()
+                .chain(&r.lateral)
+                .fold(0.0f64, |m, e| m.max(e.0.hypot(e.1)))
+        })
+        .collect()
+}
+
 /// The sweep linearizes by the generated state space when the aircraft
 /// fits it: a state space of `A = 0` gives zero eigenvalues; one that
 /// reports a non-finite entry falls back to the generic linearization
-/// (the generic eigenvalues); with the mass changed it is not used.
+/// (the eigenvalues of the build-up itself, by dual numbers); with the mass
+/// changed it is not used.
 #[test]
 fn the_sweep_runs_on_the_generated_state_space_only_for_its_aircraft() {
-    use flightlin::analysis::sweep::{sweep, Range, SweepPoint};
+    use flightlin::analysis::sweep::Range;
     let ac = load("aircraft/trainer.toml").unwrap();
     let speeds = Range {
         start: 50.0,
@@ -416,24 +444,9 @@ fn the_sweep_runs_on_the_generated_state_space_only_for_its_aircraft() {
         stop: 1000.0,
         count: 2,
     };
-    let run = |a: &NonlinearAircraft<_>| {
-        let mut rows: Vec<SweepPoint> = Vec::new();
-        sweep(a, &speeds, &alts, true, 2, |r: &[SweepPoint]| {
-            rows.extend_from_slice(r);
-            Ok(())
-        })
-        .unwrap();
-        rows.iter()
-            .map(|p| {
-                let r = p.result.as_ref().unwrap();
-                r.longitudinal
-                    .iter()
-                    .chain(&r.lateral)
-                    .fold(0.0f64, |m, e| m.max(e.0.hypot(e.1)))
-            })
-            .collect::<Vec<f64>>()
-    };
-    let generic = run(&trainer_aircraft(&ac));
+    let run = |a: &NonlinearAircraft<_>| largest_moduli(a, &speeds, &alts);
+    // the reference: the build-up itself, linearized by dual numbers
+    let generic = largest_moduli(&ac, &speeds, &alts);
     assert!(generic.iter().all(|m| *m > 1e-3), "{generic:?}");
     let mut gac = trainer_aircraft(&ac);
     let k = gac.aero.kernels.unwrap();

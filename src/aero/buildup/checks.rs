@@ -150,6 +150,14 @@ pub struct GeneratedKernels {
     pub state_space: StateSpaceFn,
 }
 
+impl GeneratedKernels {
+    /// Whether the kernels were generated for an aircraft of these mass
+    /// properties and gravity (exactly: they are constants of the code).
+    pub fn fits(&self, mass: &crate::model::rigid_body::MassProperties, g: f64) -> bool {
+        self.mass == *mass && self.g == g
+    }
+}
+
 /// The lowest airspeed (m/s) at which the build-up's air data are used:
 /// below it, or at `U = W = 0`, [`check_air_data`] refuses the point.
 pub const MIN_AIRSPEED: f64 = 1e-3;

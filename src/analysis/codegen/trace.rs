@@ -99,10 +99,10 @@ pub struct TracedModel {
     pub domain: Vec<DomainBound>,
     /// Conditions the generic code assumed while traced.
     pub assumptions: Vec<Assumption>,
-    /// The trim kernels (`NAME_trim_level`, `NAME_trim_turn`); `None` when
-    /// tracing the trim equations recorded an assumption (a branch on the
-    /// sample, which a kernel would have no domain function to check), with
-    /// the reason.
+    /// The trim kernels (`NAME_trim_level`, `NAME_trim_turn`); `Err` with
+    /// the reason when tracing the trim equations recorded an assumption (a
+    /// branch on the sample, which a kernel would have no domain function
+    /// to check).
     pub trim: std::result::Result<TracedTrim, String>,
     /// The mass properties traced (kg, kg m^2).
     pub mass: MassProperties,
@@ -138,6 +138,25 @@ const SAMPLE_LEVEL: ([f64; 3], [f64; 3]) = ([0.05, 0.01, 0.5], [50.0, 0.0, 1.1])
 const SAMPLE_TURN: ([f64; 6], [f64; 4]) =
     ([0.05, 0.01, 0.5, 0.01, 0.0, 0.0], [50.0, 0.0, 1.1, 0.1]);
 
+/// `N` symbols `prefix_name` of the trace `t` at their samples, recorded in
+/// `arguments` as `arg(i)`.
+fn symbols<const N: usize>(
+    t: &Trace,
+    arguments: &mut Vec<Argument>,
+    prefix: &str,
+    names: &[&str; N],
+    samples: &[f64; N],
+    arg: fn(usize) -> Argument,
+) -> [Sym; N] {
+    std::array::from_fn(|i| {
+        arguments.push(arg(i));
+        t.symbol(&format!("{prefix}_{}", names[i]), samples[i])
+    })
+}
+
+/// The Jacobian `df/dz` of the nodes `f` in the symbols `z`, row-major
+/// (`f.len()` x `z.len()`), by the chain rule on the graph: one column (one
+/// memo) per symbol, in the order of `z`.
 fn jacobian_rows(gr: &mut Graph, f: &[NodeId], z: &[NodeId]) -> Vec<NodeId> {
     let cols: Vec<Vec<NodeId>> = z
         .iter()
@@ -169,38 +188,42 @@ pub fn trace_trim<A: AeroModel>(
     };
     let t = Trace::new().ok_or("a symbolic trace is already active on this thread")?;
     let mut arguments = Vec::new();
-    let mut sym = |name: String, sample: f64, arg: Argument| {
-        arguments.push(arg);
-        t.symbol(&name, sample)
-    };
-    let zl: [Sym; 3] = std::array::from_fn(|i| {
-        sym(
-            format!("level_{}", LEVEL_UNKNOWNS[i]),
-            SAMPLE_LEVEL.0[i],
-            Argument::Z(i),
-        )
-    });
-    let pl: [Sym; 3] = std::array::from_fn(|i| {
-        sym(
-            format!("level_{}", LEVEL_PARAMETERS[i]),
-            SAMPLE_LEVEL.1[i],
-            Argument::P(i),
-        )
-    });
-    let zt: [Sym; 6] = std::array::from_fn(|i| {
-        sym(
-            format!("turn_{}", TURN_UNKNOWNS[i]),
-            SAMPLE_TURN.0[i],
-            Argument::Z(i),
-        )
-    });
-    let pt: [Sym; 4] = std::array::from_fn(|i| {
-        sym(
-            format!("turn_{}", TURN_PARAMETERS[i]),
-            SAMPLE_TURN.1[i],
-            Argument::P(i),
-        )
-    });
+    let (zl, pl) = (
+        symbols(
+            &t,
+            &mut arguments,
+            "level",
+            &LEVEL_UNKNOWNS,
+            &SAMPLE_LEVEL.0,
+            Argument::Z,
+        ),
+        symbols(
+            &t,
+            &mut arguments,
+            "level",
+            &LEVEL_PARAMETERS,
+            &SAMPLE_LEVEL.1,
+            Argument::P,
+        ),
+    );
+    let (zt, pt) = (
+        symbols(
+            &t,
+            &mut arguments,
+            "turn",
+            &TURN_UNKNOWNS,
+            &SAMPLE_TURN.0,
+            Argument::Z,
+        ),
+        symbols(
+            &t,
+            &mut arguments,
+            "turn",
+            &TURN_PARAMETERS,
+            &SAMPLE_TURN.1,
+            Argument::P,
+        ),
+    );
     let fl = level_equations(mass, g, aero, &zl, &pl).map_err(|e| e.to_string())?;
     let ft = turn_equations(mass, g, aero, &zt, &pt).map_err(|e| e.to_string())?;
     let ids = |v: &[Sym]| v.iter().map(|s| s.id()).collect::<Vec<NodeId>>();
@@ -319,17 +342,10 @@ pub fn trace_aircraft<A: AeroModel + ModelChecks>(
         .map(|s| s.id())
         .collect();
     let (m, k, uu, a, b, blocks, actions_jacobian) = t.with_graph(|gr| {
-        let mut cols: Vec<Vec<NodeId>> = Vec::with_capacity(vars.len());
-        for v in &vars {
-            let mut memo = HashMap::new();
-            cols.push(
-                residual
-                    .iter()
-                    .map(|r| gr.diff(*r, *v, &mut memo))
-                    .collect(),
-            );
-        }
-        let entry = |c: usize, r: usize| cols[c][r];
+        // dF/d(x', x, u), row-major 9 x 22
+        let nv = vars.len();
+        let jac = jacobian_rows(gr, &residual, &vars);
+        let entry = |c: usize, r: usize| jac[r * nv + c];
         let m: Vec<NodeId> = (0..NX * NX).map(|i| entry(i % NX, i / NX)).collect();
         let k: Vec<NodeId> = (0..NX * NX).map(|i| entry(NX + i % NX, i / NX)).collect();
         let uu: Vec<NodeId> = (0..NX * NU)
@@ -339,13 +355,7 @@ pub fn trace_aircraft<A: AeroModel + ModelChecks>(
             })
             .collect();
         let (a, b, blocks) = blocks::state_space(gr, &m, &k, &uu);
-        let mut acols: Vec<Vec<NodeId>> = Vec::with_capacity(action_vars.len());
-        for v in &action_vars {
-            let mut memo = HashMap::new();
-            acols.push(actions.iter().map(|r| gr.diff(*r, *v, &mut memo)).collect());
-        }
-        let na = action_vars.len();
-        let aj: Vec<NodeId> = (0..6 * na).map(|q| acols[q % na][q / na]).collect();
+        let aj = jacobian_rows(gr, &actions, &action_vars);
         (m, k, uu, a, b, blocks, aj)
     });
     let domain = bounds

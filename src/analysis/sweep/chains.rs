@@ -90,7 +90,7 @@ pub fn sweep_point_near_in<A: AeroModel + ModelChecks, M: Atmosphere>(
     let generated = ac
         .aero
         .generated_kernels()
-        .filter(|k| k.mass == ac.mass && k.g == ac.g)
+        .filter(|k| k.fits(&ac.mass, ac.g))
         .and_then(|k| {
             let mut lin = zero_linearization();
             let bad = state_space_into(k.state_space, t.air.rho, &t.state, &t.controls, &mut lin);

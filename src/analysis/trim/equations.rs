@@ -36,6 +36,25 @@ pub(super) struct Setup<const N: usize> {
     pub(super) rule: Rule,
 }
 
+impl Setup<3> {
+    /// Straight flight (and the pull-up, by its `rule`): the unknowns
+    /// `alpha, de, dT` for `U' = W' = q' = 0`, `theta = alpha + gamma`.
+    pub(super) fn straight(rule: Rule) -> Self {
+        use TrimVariable as T;
+        Self {
+            free: [T::Alpha, T::De, T::DT],
+            eqs: [
+                Constraint::Dynamics(row::X),
+                Constraint::Dynamics(row::Z),
+                Constraint::Dynamics(row::M),
+            ],
+            theta_from_gamma: true,
+            turn_attitude: false,
+            rule,
+        }
+    }
+}
+
 /// The parameters of the equations: the base point (fixed values) and the
 /// condition's numbers, in the scalar `D`.
 #[derive(Debug, Clone, Copy)]
@@ -284,12 +303,6 @@ pub(super) fn build(
     let mut base = *start;
     base.airspeed = cond.airspeed;
     let mut load_factor = 1.0;
-    let lon_free = [T::Alpha, T::De, T::DT];
-    let lon_eqs = [
-        C::Dynamics(row::X),
-        C::Dynamics(row::Z),
-        C::Dynamics(row::M),
-    ];
     let with = |extra: &[C]| {
         let mut e = [C::ClimbRate; 8];
         e[..6].copy_from_slice(&dynamics);
@@ -315,13 +328,7 @@ pub(super) fn build(
             } else {
                 Rule::None
             };
-            Built::S3(Setup {
-                free: lon_free,
-                eqs: lon_eqs,
-                theta_from_gamma: true,
-                turn_attitude: false,
-                rule,
-            })
+            Built::S3(Setup::straight(rule))
         }
         Maneuver::Turn { spec, coordination } => {
             base.theta_rate = 0.0;

@@ -5,13 +5,14 @@
 //! ([`level_equations`], [`turn_equations`]), and the evaluators through
 //! which Newton runs on dual numbers or on the kernels.
 
-use super::condition::{Constraint, TrimPoint, TrimVariable};
+use super::condition::TrimPoint;
 use super::equations::{equations, equations_and_rows, Evaluated, Params, RowScale, Rule, Setup};
+use super::turn::reduced_turn_setup;
 use crate::aero::buildup::GeneratedKernels;
 use crate::analysis::linearize::values;
 use crate::error::Result;
 use crate::model::aerodynamics::{AeroModel, Ambient};
-use crate::model::equations::{row, RigidAircraft};
+use crate::model::equations::RigidAircraft;
 use crate::model::jet::ForwardDual;
 use crate::model::rigid_body::MassProperties;
 use crate::model::scalar::Scalar;
@@ -28,34 +29,10 @@ pub const TURN_UNKNOWNS: [&str; 6] = ["alpha", "beta", "dT", "de", "da", "dr"];
 /// `gamma` (rad), air density `rho` (kg/m^3), turn rate `psi'` (rad/s).
 pub const TURN_PARAMETERS: [&str; 4] = ["V", "gamma", "rho", "psi_dot"];
 
-/// The setup of straight flight ([`super::Maneuver::Straight`], as
-/// [`super::equations::build`] makes it).
+/// The setup of the level kernel: straight flight, as
+/// [`super::equations::build`] makes it for [`super::Maneuver::Straight`].
 fn level_setup() -> Setup<3> {
-    use TrimVariable as T;
-    Setup {
-        free: [T::Alpha, T::De, T::DT],
-        eqs: [
-            Constraint::Dynamics(row::X),
-            Constraint::Dynamics(row::Z),
-            Constraint::Dynamics(row::M),
-        ],
-        theta_from_gamma: true,
-        turn_attitude: false,
-        rule: Rule::None,
-    }
-}
-
-/// The setup of the reduced coordinated turn (as
-/// [`super::turn::reduced_turn`] makes it).
-fn turn_setup() -> Setup<6> {
-    use TrimVariable as T;
-    Setup {
-        free: [T::Alpha, T::Beta, T::DT, T::De, T::Da, T::Dr],
-        eqs: Constraint::DYNAMICS,
-        theta_from_gamma: false,
-        turn_attitude: true,
-        rule: Rule::None,
-    }
+    Setup::straight(Rule::None)
 }
 
 /// The base point of a kernel: every fixed quantity zero but the turn rate.
@@ -84,17 +61,6 @@ fn params<D: Scalar>(speed: D, gamma: D, rho: D, turn_rate: D) -> Params<D> {
     }
 }
 
-fn rigid<'a, A: AeroModel>(mass: &MassProperties, g: f64, aero: &'a A) -> RigidAircraft<&'a A> {
-    RigidAircraft {
-        mass: *mass,
-        g,
-        rho: f64::NAN,
-        altitude: None,
-        speed_of_sound: None,
-        aero,
-    }
-}
-
 /// The scaled equations of straight flight (`U'`, `W'` in m/s^2, `q'` in
 /// rad/s^2; (2.36a-f) with the force rows over `m` and the moment rows
 /// through `J^-1`, `theta = alpha + gamma`, wings level, no sideslip, at
@@ -110,16 +76,14 @@ pub fn level_equations<D: Scalar, A: AeroModel>(
     z: &[D; 3],
     p: &[D; 3],
 ) -> Result<[D; 3]> {
-    let sc = RowScale::of(mass)?;
-    let par = params(p[0], p[1], p[2], D::zero());
-    let f = equations(
-        &rigid(mass, g, aero),
-        &sc,
+    kernel_equations(
+        mass,
+        g,
+        aero,
         &level_setup(),
-        &par,
-        &SVector::from(*z),
-    );
-    Ok(f.into())
+        &params(p[0], p[1], p[2], D::zero()),
+        z,
+    )
 }
 
 /// The six scaled accelerations of the reduced coordinated turn (bank and
@@ -136,16 +100,37 @@ pub fn turn_equations<D: Scalar, A: AeroModel>(
     z: &[D; 6],
     p: &[D; 4],
 ) -> Result<[D; 6]> {
+    kernel_equations(
+        mass,
+        g,
+        aero,
+        &reduced_turn_setup(),
+        &params(p[0], p[1], p[2], p[3]),
+        z,
+    )
+}
+
+/// The scaled trim equations of `setup` at `par` and `z` for the aircraft
+/// of `mass`, `g`, `aero` ([`level_equations`], [`turn_equations`]).
+fn kernel_equations<D: Scalar, A: AeroModel, const N: usize>(
+    mass: &MassProperties,
+    g: f64,
+    aero: &A,
+    setup: &Setup<N>,
+    par: &Params<D>,
+    z: &[D; N],
+) -> Result<[D; N]> {
     let sc = RowScale::of(mass)?;
-    let par = params(p[0], p[1], p[2], p[3]);
-    let f = equations(
-        &rigid(mass, g, aero),
-        &sc,
-        &turn_setup(),
-        &par,
-        &SVector::from(*z),
-    );
-    Ok(f.into())
+    // the air is the parameters' (`par.air`): the aircraft's own is unused
+    let ac = RigidAircraft {
+        mass: *mass,
+        g,
+        rho: f64::NAN,
+        altitude: None,
+        speed_of_sound: None,
+        aero,
+    };
+    Ok(equations(&ac, &sc, setup, par, &SVector::from(*z)).into())
 }
 
 /// The trim equations as Newton evaluates them: with their Jacobian, and
@@ -231,9 +216,32 @@ impl<const K: usize, const P: usize, const KK: usize, const N: usize> TrimEquati
     }
 }
 
-/// Whether the kernels were generated for this aircraft's numbers.
-fn kernels_fit<A>(k: &GeneratedKernels, ac: &RigidAircraft<&A>) -> bool {
-    k.mass == ac.mass && k.g == ac.g
+/// Whether `setup` is `kernel`'s (the same unknowns, equations, rule and
+/// derived angles).
+fn same_setup<const N: usize, const K: usize>(setup: &Setup<N>, kernel: &Setup<K>) -> bool {
+    setup.free[..] == kernel.free[..]
+        && setup.eqs[..] == kernel.eqs[..]
+        && setup.theta_from_gamma == kernel.theta_from_gamma
+        && setup.turn_attitude == kernel.turn_attitude
+        && setup.rule == kernel.rule
+}
+
+/// The level kernel of `k` at `p = (V, gamma, rho)`.
+fn level_of(k: &GeneratedKernels, p: [f64; 3]) -> KernelEquations<3, 3, 9> {
+    KernelEquations {
+        value: k.level,
+        jacobian: k.level_jacobian,
+        p,
+    }
+}
+
+/// The turn kernel of `k` at `p = (V, gamma, rho, psi')`.
+fn turn_of(k: &GeneratedKernels, p: [f64; 4]) -> KernelEquations<6, 4, 36> {
+    KernelEquations {
+        value: k.turn,
+        jacobian: k.turn_jacobian,
+        p,
+    }
 }
 
 /// The level kernel when it computes the equations of `setup` at `par`
@@ -246,28 +254,18 @@ pub(super) fn level_kernel<A, const N: usize>(
     par: &Params<f64>,
 ) -> Option<KernelEquations<3, 3, 9>> {
     let b = &par.base;
-    let fits = N == 3
-        && kernels_fit(k, ac)
-        && setup.free[..] == level_setup().free[..]
-        && setup.eqs[..] == level_setup().eqs[..]
-        && setup.theta_from_gamma
-        && !setup.turn_attitude
-        && setup.rule == Rule::None
-        && [
-            b.beta,
-            b.phi,
-            b.theta_rate,
-            b.turn_rate,
-            b.controls[2],
-            b.controls[3],
-        ]
-        .iter()
-        .all(|v| *v == 0.0);
-    fits.then_some(KernelEquations {
-        value: k.level,
-        jacobian: k.level_jacobian,
-        p: [par.speed, par.gamma, par.air.rho],
-    })
+    let fixed = [
+        b.beta,
+        b.phi,
+        b.theta_rate,
+        b.turn_rate,
+        b.controls[2],
+        b.controls[3],
+    ];
+    let fits = k.fits(&ac.mass, ac.g)
+        && same_setup(setup, &level_setup())
+        && fixed.iter().all(|v| *v == 0.0);
+    fits.then(|| level_of(k, [par.speed, par.gamma, par.air.rho]))
 }
 
 /// The turn kernel when it computes the equations of `setup` at `par` for
@@ -278,19 +276,11 @@ pub(super) fn turn_kernel<A, const N: usize>(
     setup: &Setup<N>,
     par: &Params<f64>,
 ) -> Option<KernelEquations<6, 4, 36>> {
-    let fits = N == 6
-        && kernels_fit(k, ac)
-        && setup.free[..] == turn_setup().free[..]
-        && setup.eqs[..] == turn_setup().eqs[..]
-        && !setup.theta_from_gamma
-        && setup.turn_attitude
-        && setup.rule == Rule::None
+    let fits = k.fits(&ac.mass, ac.g)
+        && same_setup(setup, &reduced_turn_setup())
         && par.base.theta_rate == 0.0;
-    fits.then_some(KernelEquations {
-        value: k.turn,
-        jacobian: k.turn_jacobian,
-        p: [par.speed, par.gamma, par.air.rho, par.base.turn_rate],
-    })
+    let p = [par.speed, par.gamma, par.air.rho, par.base.turn_rate];
+    fits.then(|| turn_of(k, p))
 }
 
 /// The unknowns of a trim solved on generated kernels alone
@@ -361,17 +351,7 @@ pub fn solve_level(
 ) -> Result<KernelSolution<3>> {
     check_parameters(&LEVEL_PARAMETERS, &p)?;
     check_start(&LEVEL_UNKNOWNS, &start)?;
-    let e = KernelEquations {
-        value: k.level,
-        jacobian: k.level_jacobian,
-        p,
-    };
-    let s = super::newton::newton_on(&e, &level_setup(), SVector::from(start), opts)?;
-    Ok(KernelSolution {
-        z: s.z.into(),
-        iterations: s.iterations,
-        converged_by: s.by,
-    })
+    solve_on(&level_of(k, p), &level_setup(), start, opts)
 }
 
 /// The reduced coordinated turn solved on the generated turn kernel alone,
@@ -389,12 +369,17 @@ pub fn solve_turn(
 ) -> Result<KernelSolution<6>> {
     check_parameters(&TURN_PARAMETERS, &p)?;
     check_start(&TURN_UNKNOWNS, &start)?;
-    let e = KernelEquations {
-        value: k.turn,
-        jacobian: k.turn_jacobian,
-        p,
-    };
-    let s = super::newton::newton_on(&e, &turn_setup(), SVector::from(start), opts)?;
+    solve_on(&turn_of(k, p), &reduced_turn_setup(), start, opts)
+}
+
+/// Newton on the kernel `e` of `setup` from `start`.
+fn solve_on<const K: usize, const P: usize, const KK: usize>(
+    e: &KernelEquations<K, P, KK>,
+    setup: &Setup<K>,
+    start: [f64; K],
+    opts: &super::TrimOptions,
+) -> Result<KernelSolution<K>> {
+    let s = super::newton::newton_on(e, setup, SVector::from(start), opts)?;
     Ok(KernelSolution {
         z: s.z.into(),
         iterations: s.iterations,

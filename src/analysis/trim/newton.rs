@@ -88,27 +88,25 @@ pub(super) fn newton<A: AeroModel, const N: usize>(
 ) -> Result<Solved<N>> {
     if let Some(k) = kernels {
         if let Some(e) = level_kernel(k, ac, setup, par) {
-            return newton_with::<_, N, ROW_WIDTH>(&e, setup, z0, opts);
+            return newton_on(&e, setup, z0, opts);
         }
         if let Some(e) = turn_kernel(k, ac, setup, par) {
-            return newton_with::<_, N, ROW_WIDTH>(&e, setup, z0, opts);
+            return newton_on(&e, setup, z0, opts);
         }
     }
     if N == 3 && PAD_3_UNKNOWNS {
-        dual::<A, Jet64<4>, N, ROW_WIDTH>(ac, sc, setup, par, z0, opts)
+        dual::<A, Jet64<4>, N>(ac, sc, setup, par, z0, opts)
     } else if uses_jet(N) {
-        dual::<A, Jet64<N>, N, ROW_WIDTH>(ac, sc, setup, par, z0, opts)
-    } else if N <= ROW_WIDTH {
-        dual::<A, DualSVec64<N>, N, ROW_WIDTH>(ac, sc, setup, par, z0, opts)
+        dual::<A, Jet64<N>, N>(ac, sc, setup, par, z0, opts)
     } else {
-        dual::<A, DualSVec64<N>, N, N>(ac, sc, setup, par, z0, opts)
+        dual::<A, DualSVec64<N>, N>(ac, sc, setup, par, z0, opts)
     }
 }
 
 /// Newton on the generic equations with the Jacobian from the dual type
-/// `J`, eliminated in rows of `W >= N` (see [`ROW_WIDTH`]).
+/// `J` ([`newton_on`]).
 #[inline(always)]
-fn dual<A: AeroModel, J: ForwardDual<N>, const N: usize, const W: usize>(
+fn dual<A: AeroModel, J: ForwardDual<N>, const N: usize>(
     ac: &RigidAircraft<&A>,
     sc: &RowScale,
     setup: &Setup<N>,
@@ -123,11 +121,12 @@ fn dual<A: AeroModel, J: ForwardDual<N>, const N: usize, const W: usize>(
         par,
         lifted: par.lifted::<J>(),
     };
-    newton_with::<_, N, W>(&eq, setup, z0, opts)
+    newton_on(&eq, setup, z0, opts)
 }
 
 /// Newton on the equations `eq` of `setup` (eliminated in rows of
 /// [`ROW_WIDTH`], or `N` beyond it).
+#[inline(always)]
 pub(super) fn newton_on<E: TrimEquations<N>, const N: usize>(
     eq: &E,
     setup: &Setup<N>,

@@ -180,14 +180,21 @@ pub(super) fn reduced_turn(
     if s.rule == Rule::TurnFromLoadFactor {
         par.base.turn_rate = turn_rate_of_load_factor(&par, g);
     }
-    let setup = Setup {
+    Some((reduced_turn_setup(), par))
+}
+
+/// The setup of the reduced coordinated turn: the unknowns `alpha, beta,
+/// dT, de, da, dr` for the six accelerations, `phi` and `theta` in closed
+/// form ([`turn_attitude_trig`]).
+pub(super) fn reduced_turn_setup() -> Setup<6> {
+    use TrimVariable as T;
+    Setup {
         free: [T::Alpha, T::Beta, T::DT, T::De, T::Da, T::Dr],
         eqs: Constraint::DYNAMICS,
         theta_from_gamma: false,
         turn_attitude: true,
         rule: Rule::None,
-    };
-    Some((setup, par))
+    }
 }
 
 #[cfg(test)]

@@ -111,13 +111,11 @@ pub fn trainer_model(rho: f64) -> GeneratedModel {
     }
 }
 
-/// The storage of a 9 x 9 matrix as the array a generated function fills.
-fn square(m: &mut SMatrix<f64, 9, 9>) -> Option<&mut [f64; 81]> {
-    m.as_mut_slice().try_into().ok()
-}
-
-/// The storage of a 9 x 4 matrix as the array a generated function fills.
-fn tall(m: &mut SMatrix<f64, 9, 4>) -> Option<&mut [f64; 36]> {
+/// The storage of an `R x C` matrix (column-major) as the array of `RC =
+/// R C` entries a generated function fills.
+fn storage<const R: usize, const C: usize, const RC: usize>(
+    m: &mut SMatrix<f64, R, C>,
+) -> Option<&mut [f64; RC]> {
     m.as_mut_slice().try_into().ok()
 }
 
@@ -159,11 +157,11 @@ pub fn state_space_into(
     let xd0 = reference_xdot(x0)?;
     let (xd, x, u) = (arr(&xd0), arr(x0), arr(u0));
     let bad = match (
-        square(&mut lin.m),
-        square(&mut lin.k),
-        tall(&mut lin.u),
-        square(&mut lin.a),
-        tall(&mut lin.b),
+        storage(&mut lin.m),
+        storage(&mut lin.k),
+        storage(&mut lin.u),
+        storage(&mut lin.a),
+        storage(&mut lin.b),
     ) {
         (Some(m), Some(k), Some(uu), Some(a), Some(b)) => f(&xd, &x, &u, rho, m, k, uu, a, b),
         _ => 1,
@@ -172,15 +170,15 @@ pub fn state_space_into(
 }
 
 impl GeneratedModel {
-    /// `F` at `(x', x, u)` (f64).
+    /// `F` at `(x', x, u)` (f64), and whether every row is finite.
     pub fn residual_f64(&self, xdot: &[f64; 9], x: &[f64; 9], u: &[f64; 4]) -> ([f64; 9], bool) {
         let mut f = [0.0; 9];
         let bad = (self.functions.residual)(xdot, x, u, self.rho, &mut f);
         (f, bad == 0)
     }
 
-    /// `M`, `K`, `U` at `(x', x, u)` as matrices, `None` when an entry is
-    /// not finite.
+    /// `M`, `K`, `U` at `(x', x, u)` as matrices, and whether every entry
+    /// is finite.
     #[allow(clippy::type_complexity)]
     pub fn jacobians_f64(
         &self,
@@ -309,9 +307,10 @@ impl ImplicitSystem<N_STATES, 4> for GeneratedModel {
 /// derivatives; a second-order scalar gets zero second derivatives, so
 /// only the first-order duals of trim, linearization and sweep are
 /// meaningful). The checks of the model's domain are those of `checks`
-/// (the model it was generated from). With `trim` the level and turn
-/// trims run on the generated trim kernels (for an aircraft of the mass
-/// properties and gravity they were generated with).
+/// (the model it was generated from). With `kernels` the level and turn
+/// trims run on the generated trim kernels and the sweep on the generated
+/// state space (for an aircraft of the mass properties and gravity they
+/// were generated with).
 #[derive(Debug, Clone)]
 pub struct GeneratedAero<C> {
     /// The generated functions.
