@@ -12,4 +12,5 @@
 //! May use: [`crate::model`] (and [`crate::error`], [`crate::text`]).
 
 pub mod buildup;
+pub mod jsbsim;
 pub mod stability_derivatives;

@@ -10,6 +10,7 @@
 
 pub mod aircraft_file;
 pub mod export;
+pub mod jsbsim;
 pub mod plot;
 pub mod report;
 pub mod symbolic;
