@@ -6,7 +6,8 @@ use crate::modes::Mode;
 use crate::system::{parse_outputs, LinParts, Linearization, SysData};
 use crate::transfer::TransferFunction;
 use crate::trim::{linearize12_parts, linearize9, trim_at, Trim};
-use flightlin::aero::buildup::{BuildUp, NonlinearAircraft};
+use flightlin::aero::buildup::NonlinearAircraft;
+use flightlin::aero::flight_model::FlightModel;
 use flightlin::aero::stability_derivatives::DerivativeAircraft;
 use flightlin::analysis::extract::derivative_aircraft;
 use flightlin::analysis::handling::{AircraftClass, Category};
@@ -26,7 +27,7 @@ pub enum Kind {
     /// The chapter's model: derivatives at the reference of the file.
     Derivative(Arc<DerivativeAircraft>),
     /// A coefficient build-up, trimmed at a flight condition first.
-    Nonlinear(Arc<NonlinearAircraft<BuildUp>>),
+    Nonlinear(Arc<NonlinearAircraft<FlightModel>>),
 }
 
 /// The flight-condition arguments of a call, as the command line's options.
@@ -115,7 +116,7 @@ pub struct Aircraft {
 }
 
 impl Aircraft {
-    fn nonlinear(&self, py: Python<'_>, what: &str) -> PyResult<&Arc<NonlinearAircraft<BuildUp>>> {
+    fn nonlinear(&self, py: Python<'_>, what: &str) -> PyResult<&Arc<NonlinearAircraft<FlightModel>>> {
         match &self.kind {
             Kind::Nonlinear(ac) => Ok(ac),
             Kind::Derivative(_) => Err(input_error(

@@ -2,7 +2,8 @@
 //! columns, in parallel with the GIL released, stopped by Ctrl-C.
 
 use crate::errors::{input_error, to_py, OrRaise};
-use flightlin::aero::buildup::{BuildUp, NonlinearAircraft};
+use flightlin::aero::buildup::NonlinearAircraft;
+use flightlin::aero::flight_model::FlightModel;
 use flightlin::analysis::sweep::{csv_header, sweep, SweepPoint};
 use flightlin::cli::flight::sweep_ranges;
 use flightlin::Error;
@@ -176,7 +177,7 @@ fn eigen_index(name: &str) -> Option<usize> {
 /// Run the sweep of `flightlin sweep FILE --speed S --altitude H [--cold]`.
 pub fn run(
     py: Python<'_>,
-    ac: &NonlinearAircraft<BuildUp>,
+    ac: &NonlinearAircraft<FlightModel>,
     speed: &Bound<'_, PyAny>,
     altitude: &Bound<'_, PyAny>,
     cold: bool,

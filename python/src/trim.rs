@@ -3,7 +3,8 @@
 
 use crate::errors::{input_error, OrRaise};
 use crate::system::{parse_outputs, LinParts, Linearization, SysData};
-use flightlin::aero::buildup::{BuildUp, NonlinearAircraft};
+use flightlin::aero::buildup::NonlinearAircraft;
+use flightlin::aero::flight_model::FlightModel;
 use flightlin::analysis::chapter::{
     decouples, max_coupling, project_lateral, project_longitudinal, ChapterScaling, LAT_ROWS,
     LON_ROWS,
@@ -21,7 +22,7 @@ use pyo3::types::PyDict;
 use std::sync::Arc;
 
 /// Trim at `cond` as `flightlin trim` does (the airspeed checked first).
-pub fn trim_at(ac: &NonlinearAircraft<BuildUp>, cond: &FlightCondition) -> Result<TrimResult> {
+pub fn trim_at(ac: &NonlinearAircraft<FlightModel>, cond: &FlightCondition) -> Result<TrimResult> {
     check_speed(ac, cond)?;
     trim(ac, cond, &TrimOptions::default())
 }
@@ -32,7 +33,7 @@ pub fn trim_at(ac: &NonlinearAircraft<BuildUp>, cond: &FlightCondition) -> Resul
 /// the nonlinear model there and the chapter's printed forms of its
 /// derivative aircraft (which the text view prints).
 pub fn linearize9(
-    ac: &NonlinearAircraft<BuildUp>,
+    ac: &NonlinearAircraft<FlightModel>,
     t: &TrimResult,
     which: &[Output],
 ) -> Result<LinParts> {
@@ -80,7 +81,7 @@ pub fn linearize9(
 /// The 12-state linearization at a trim, as `flightlin linearize
 /// NONLINEAR.toml --twelve-state` computes it (position north 0, east 0,
 /// down minus the altitude); its outputs are its twelve states.
-pub fn linearize12_parts(ac: &NonlinearAircraft<BuildUp>, t: &TrimResult) -> Result<LinParts> {
+pub fn linearize12_parts(ac: &NonlinearAircraft<FlightModel>, t: &TrimResult) -> Result<LinParts> {
     let l = linearize12(ac, &state12(&t.state, 0.0, 0.0, t.altitude), &t.controls)?;
     let full = SysData {
         name: "full".into(),
@@ -130,7 +131,7 @@ pub fn linearize_trim(
 /// of `flightlin trim`.
 #[pyclass(frozen, module = "flightlin")]
 pub struct Trim {
-    pub(crate) ac: Arc<NonlinearAircraft<BuildUp>>,
+    pub(crate) ac: Arc<NonlinearAircraft<FlightModel>>,
     pub(crate) t: TrimResult,
 }
 

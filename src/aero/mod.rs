@@ -12,5 +12,6 @@
 //! May use: [`crate::model`] (and [`crate::error`], [`crate::text`]).
 
 pub mod buildup;
+pub mod flight_model;
 pub mod jsbsim;
 pub mod stability_derivatives;

@@ -2,7 +2,8 @@
 //! (coefficient build-up) aircraft files such as `aircraft/trainer.toml`.
 //! Every option is in SI units and radians.
 
-use crate::aero::buildup::{BuildUp, NonlinearAircraft};
+use crate::aero::buildup::NonlinearAircraft;
+use crate::aero::flight_model::FlightModel;
 use crate::analysis::chapter::{
     decouples, max_coupling, project_lateral, project_longitudinal, ChapterScaling, LAT_ROWS,
     LON_ROWS,
@@ -236,6 +237,9 @@ impl FlightArgs {
 /// table and none `[derivatives]`, so that the build-up reader reports its
 /// syntax error (with the line) rather than the derivative reader.
 pub fn is_nonlinear_file(path: &Path) -> bool {
+    if crate::io::jsbsim::is_jsbsim_file(path) {
+        return true;
+    }
     let Ok(text) = std::fs::read_to_string(path) else {
         return false;
     };
@@ -253,9 +257,50 @@ pub fn is_nonlinear_file(path: &Path) -> bool {
     }
 }
 
-/// Load a nonlinear aircraft file.
-pub fn load_nonlinear(path: &Path) -> Result<NonlinearAircraft<BuildUp>> {
-    buildup::load(path)
+thread_local! {
+    /// The JSBSim options of the command being run (`--jsbsim-root`,
+    /// `--set`), for every load of a JSBSim file it makes.
+    static JSBSIM_OPTIONS: std::cell::RefCell<crate::io::jsbsim::Options> =
+        std::cell::RefCell::new(crate::io::jsbsim::Options::default());
+}
+
+/// Set the JSBSim options for the loads of this thread's command.
+pub fn set_jsbsim_options(opts: crate::io::jsbsim::Options) {
+    JSBSIM_OPTIONS.with(|o| *o.borrow_mut() = opts);
+}
+
+/// The JSBSim options of this thread's command.
+pub fn jsbsim_options() -> crate::io::jsbsim::Options {
+    JSBSIM_OPTIONS.with(|o| o.borrow().clone())
+}
+
+/// `NAME=VALUE` of `--set`: a property name and a finite number.
+pub fn parse_set(s: &str) -> std::result::Result<(String, f64), String> {
+    let (n, v) = s
+        .split_once('=')
+        .ok_or_else(|| format!("`{s}` is not PROPERTY=VALUE"))?;
+    let n = n.trim();
+    if n.is_empty() {
+        return Err(format!("`{s}`: empty property name"));
+    }
+    let x: f64 = v
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{s}`: `{}` is not a number", v.trim()))?;
+    if !x.is_finite() {
+        return Err(format!("`{s}`: the value must be finite"));
+    }
+    Ok((n.to_string(), x))
+}
+
+/// Load a nonlinear aircraft file: flightlin's build-up TOML, or a JSBSim
+/// aircraft (`.xml`, with this command's `--jsbsim-root` and `--set`).
+pub fn load_nonlinear(path: &Path) -> Result<NonlinearAircraft<FlightModel>> {
+    if crate::io::jsbsim::is_jsbsim_file(path) {
+        let opts = JSBSIM_OPTIONS.with(|o| o.borrow().clone());
+        return Ok(crate::io::jsbsim::load_with(path, &opts)?.into());
+    }
+    Ok(buildup::load(path)?.into())
 }
 
 /// A short description of a flight condition, e.g. `coordinated level turn,
@@ -337,7 +382,7 @@ pub fn describe_human(c: &Option<FlightCondition>) -> String {
 /// The airspeed of a condition checked against the model
 /// ([`crate::aero::buildup::ModelChecks::check_airspeed`]: the build-up has no
 /// derivatives at zero airspeed), the error naming `--speed`.
-pub fn check_speed(ac: &NonlinearAircraft<BuildUp>, cond: &FlightCondition) -> Result<()> {
+pub fn check_speed(ac: &NonlinearAircraft<FlightModel>, cond: &FlightCondition) -> Result<()> {
     use crate::aero::buildup::ModelChecks;
     ac.aero.check_airspeed(cond.airspeed).map_err(|e| match e {
         Error::OutOfRange {
@@ -355,7 +400,7 @@ pub fn check_speed(ac: &NonlinearAircraft<BuildUp>, cond: &FlightCondition) -> R
 
 /// The trim in the ISA, or at a fixed density when one is given.
 fn trim_at(
-    ac: &NonlinearAircraft<BuildUp>,
+    ac: &NonlinearAircraft<FlightModel>,
     cond: &FlightCondition,
     density: Option<FixedDensity>,
 ) -> Result<TrimResult> {
@@ -367,7 +412,7 @@ fn trim_at(
 
 /// Trim and the text or JSON of the result.
 pub fn trim_output(
-    ac: &NonlinearAircraft<BuildUp>,
+    ac: &NonlinearAircraft<FlightModel>,
     cond: &FlightCondition,
     density: Option<FixedDensity>,
     json: bool,
@@ -383,7 +428,7 @@ pub fn trim_output(
 
 /// `{"aircraft", "condition", "state": {...}, "controls": {...}, "residual",
 /// "iterations", ...}` of a trim.
-pub fn trim_json(ac: &NonlinearAircraft<BuildUp>, t: &TrimResult) -> serde_json::Value {
+pub fn trim_json(ac: &NonlinearAircraft<FlightModel>, t: &TrimResult) -> serde_json::Value {
     let mut st = serde_json::Map::new();
     for (i, n) in state::NAMES.iter().enumerate() {
         st.insert((*n).into(), serde_json::json!(t.state[i]));
@@ -426,7 +471,7 @@ const CONTROL_UNITS: [&str; 4] = ["1 (throttle fraction)", "rad", "rad", "rad"];
 /// significant digits, fixed-point from 1e-4 to below 1e6), angles in
 /// degrees beside radians, a unit on every value. `--format json` gives
 /// the lossless numbers.
-pub fn trim_text(ac: &NonlinearAircraft<BuildUp>, t: &TrimResult) -> String {
+pub fn trim_text(ac: &NonlinearAircraft<FlightModel>, t: &TrimResult) -> String {
     use crate::text::{human, human_angle};
     let mut s = String::new();
     let _ = writeln!(s, "Aircraft: {}", ac.name);
@@ -496,7 +541,7 @@ pub fn trim_text(ac: &NonlinearAircraft<BuildUp>, t: &TrimResult) -> String {
 /// the chapter's longitudinal and lateral forms (exact, projected); when it
 /// does not, the size of the coupling.
 pub fn linearize_at_trim(
-    ac: &NonlinearAircraft<BuildUp>,
+    ac: &NonlinearAircraft<FlightModel>,
     cond: &FlightCondition,
     density: Option<FixedDensity>,
     json: bool,
@@ -559,7 +604,7 @@ pub fn linearize_at_trim(
 /// Trim, then linearize the 12-state model ([`crate::analysis::position`]): the full
 /// A, B with state names and the eigenvalues (the height mode among them).
 pub fn linearize12_at_trim(
-    ac: &NonlinearAircraft<BuildUp>,
+    ac: &NonlinearAircraft<FlightModel>,
     cond: &FlightCondition,
     json: bool,
 ) -> Result<String> {
@@ -712,7 +757,7 @@ mod interrupt {
 /// A sweep's validated input: the aircraft, the two ranges, the point
 /// count, the row format and the progress bar (on a terminal only).
 struct SweepJob {
-    ac: NonlinearAircraft<BuildUp>,
+    ac: NonlinearAircraft<FlightModel>,
     speeds: Range,
     alts: Range,
     total: u64,
@@ -806,7 +851,7 @@ fn sweep_job(a: &SweepArgs) -> Result<SweepJob> {
 /// most a billion points; with the number of points. For library callers
 /// (the Python package) that run [`sweep`] themselves.
 pub fn sweep_ranges(
-    ac: &NonlinearAircraft<BuildUp>,
+    ac: &NonlinearAircraft<FlightModel>,
     speed: &str,
     altitude: &str,
 ) -> Result<(Range, Range, u64)> {
@@ -1053,7 +1098,7 @@ fn sweep_to_file(job: SweepJob, path: &Path) -> Result<String> {
 /// Write the derivative aircraft of a trim (TOML) to `out` (temporary file
 /// and rename) or return it for stdout.
 pub fn derivatives_cmd(
-    ac: &NonlinearAircraft<BuildUp>,
+    ac: &NonlinearAircraft<FlightModel>,
     cond: &FlightCondition,
     out: Option<&Path>,
 ) -> Result<String> {

@@ -36,6 +36,7 @@ use crate::io::aircraft_file::{
 use crate::io::report::linearize_report;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
+pub mod actions;
 pub mod codegen;
 pub mod flight;
 pub mod modes;
@@ -71,6 +72,16 @@ pub struct Cli {
     /// The subcommand; none runs `linearize` on the built-in default aircraft.
     #[command(subcommand)]
     pub command: Option<Command>,
+    /// For a JSBSim aircraft (`.xml`): the JSBSim root, the folder holding
+    /// `aircraft/`, `engine/` and `systems/` (default: found from the
+    /// file's place, `ROOT/aircraft/NAME/NAME.xml`).
+    #[arg(long, global = true, value_name = "DIR")]
+    pub jsbsim_root: Option<std::path::PathBuf>,
+    /// For a JSBSim aircraft: hold a property at a value in JSBSim's units,
+    /// cutting out what writes it (`--set fcs/flap-cmd-norm=0.5`,
+    /// `--set fcs/elevator-pos-rad=-0.02`); repeatable.
+    #[arg(long = "set", global = true, value_name = "PROPERTY=VALUE", value_parser = flight::parse_set)]
+    pub set: Vec<(String, f64)>,
 }
 
 /// The subcommands (more to come: trim, sweep, modes, ...).
@@ -116,6 +127,10 @@ pub enum Command {
     /// traced from the generic model (deterministic: the same file gives
     /// the same bytes).
     Codegen(codegen::CodegenArgs),
+    /// The aerodynamic and propulsive forces and moments of an aircraft at
+    /// given states (JSON lines in, JSON lines out), with a JSBSim file's
+    /// properties: a look inside the model, as JSBSim's property dump.
+    Actions(actions::ActionsArgs),
 }
 
 /// The form of `flightlin symbolic`.
@@ -388,6 +403,7 @@ impl Command {
                 })
             }
             Command::Codegen(a) => codegen::codegen_cmd(a),
+            Command::Actions(a) => actions::actions_cmd(a),
             Command::Derivatives(a) => {
                 refuse_twelve_state(
                     &a.flight,
@@ -597,6 +613,10 @@ where
             };
         }
     };
+    flight::set_jsbsim_options(crate::io::jsbsim::Options {
+        root: cli.jsbsim_root.clone(),
+        set: cli.set.clone(),
+    });
     let result = match &cli.command {
         // a sweep to standard output streams its rows (its memory does not
         // grow with the number of points)

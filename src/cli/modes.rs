@@ -1,6 +1,7 @@
 //! The `modes`, `sensitivities` and `verify` subcommands.
 
-use crate::aero::buildup::{BuildUp, NonlinearAircraft};
+use crate::aero::buildup::NonlinearAircraft;
+use crate::aero::flight_model::FlightModel;
 use crate::aero::stability_derivatives::{arg, coef, DerivativeAircraft};
 use crate::analysis::chapter::{project_lateral, project_longitudinal, ChapterScaling};
 use crate::analysis::handling::{self, AircraftClass, Category};
@@ -197,7 +198,7 @@ pub struct TwelveStateReport {
 /// model there (position north 0, east 0, altitude of the condition), as
 /// `flightlin linearize FILE --twelve-state` linearizes it.
 pub fn twelve_state_report(
-    ac: &NonlinearAircraft<BuildUp>,
+    ac: &NonlinearAircraft<FlightModel>,
     cond: &FlightCondition,
 ) -> Result<TwelveStateReport> {
     let t = trim(ac, cond, &TrimOptions::default())?;

@@ -29,6 +29,21 @@ pub struct NonlinearAircraft<A> {
     pub g: f64,
 }
 
+impl<A> NonlinearAircraft<A> {
+    /// The same aircraft (mass, geometry, limits, `g`) with its model
+    /// mapped by `f`.
+    pub fn map_model<B>(self, f: impl FnOnce(A) -> B) -> NonlinearAircraft<B> {
+        NonlinearAircraft {
+            name: self.name,
+            mass: self.mass,
+            geometry: self.geometry,
+            aero: f(self.aero),
+            limits: self.limits,
+            g: self.g,
+        }
+    }
+}
+
 impl<A: AeroModel> NonlinearAircraft<A> {
     /// The rigid aircraft (2.36) at air density `rho` (kg/m^3), with no
     /// altitude and no speed of sound in its air data, borrowing the model.

@@ -156,6 +156,11 @@ fn one_input(ctx: &Ctx, node: Node, names: &mut Names) -> Result<Expr, Error> {
     }
 }
 
+/// `<gain>` (a number or a property), 1 when absent.
+fn g_or_one(ctx: &Ctx, node: Node, names: &mut Names) -> Result<Expr, Error> {
+    Ok(param_child(ctx, node, "gain", Some(1.0), names)?.unwrap_or(Expr::Const(1.0)))
+}
+
 fn bx(e: Expr) -> Box<Expr> {
     Box::new(e)
 }
@@ -201,24 +206,22 @@ fn component(ctx: &Ctx, node: Node, names: &mut Names, out: &mut Section) -> Res
         "switch" => switch(ctx, node, names)?,
         "deadband" => {
             let i = one_input(ctx, node, names)?;
-            let half = 0.5 * number_child(ctx, node, "width")?;
-            let g = param_child(ctx, node, "gain", Some(1.0), names)?.expect("default");
-            let lower = Expr::Sum(vec![i.clone(), Expr::Const(half)]);
-            let upper = Expr::Sum(vec![i.clone(), Expr::Const(-half)]);
+            let w = param_child(ctx, node, "width", None, names)?
+                .ok_or_else(|| ctx.err(node, "missing element <width>"))?;
+            let half = times(Expr::Const(0.5), w);
+            let neg_half = Expr::Neg(bx(half.clone()));
+            let lower = Expr::Sum(vec![i.clone(), half.clone()]);
+            let upper = Expr::Difference(vec![i.clone(), half.clone()]);
             let inner = Expr::IfThen(
-                bx(Expr::Compare(
-                    Compare::Lt,
-                    bx(i.clone()),
-                    bx(Expr::Const(-half)),
-                )),
+                bx(Expr::Compare(Compare::Lt, bx(i.clone()), bx(neg_half))),
                 bx(lower),
                 bx(Expr::IfThen(
-                    bx(Expr::Compare(Compare::Gt, bx(i), bx(Expr::Const(half)))),
+                    bx(Expr::Compare(Compare::Gt, bx(i), bx(half))),
                     bx(upper),
                     bx(Expr::Const(0.0)),
                 )),
             );
-            times(g, inner)
+            times(g_or_one(ctx, node, names)?, inner)
         }
         "kinematic" => kinematic(ctx, node, names)?,
         "actuator" | "sensor" => {

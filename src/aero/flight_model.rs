@@ -1,0 +1,95 @@
+//! The model of any aircraft file flightlin reads: a coefficient build-up
+//! (flightlin's own TOML, [`BuildUp`]) or a JSBSim aircraft
+//! ([`JsbsimModel`]), as one [`AeroModel`] and [`ModelChecks`], so that
+//! every command and the Python package take either through the same
+//! generic code.
+
+use crate::aero::buildup::{BuildUp, GeneratedKernels, ModelChecks, NonlinearAircraft, TracedBound};
+use crate::aero::jsbsim::JsbsimModel;
+use crate::error::Result;
+use crate::model::aerodynamics::{Actions, AeroModel, AirData};
+use crate::model::scalar::Scalar;
+use crate::model::symbolic::Sym;
+
+/// The aerodynamic and propulsive model of an aircraft file (2.74).
+#[derive(Debug, Clone, PartialEq)]
+pub enum FlightModel {
+    /// A coefficient build-up (flightlin's TOML).
+    BuildUp(BuildUp),
+    /// A JSBSim aircraft (`aircraft/NAME/NAME.xml`).
+    Jsbsim(Box<JsbsimModel>),
+}
+
+impl FlightModel {
+    /// The JSBSim model, if this is one.
+    pub fn jsbsim(&self) -> Option<&JsbsimModel> {
+        match self {
+            FlightModel::Jsbsim(j) => Some(j),
+            FlightModel::BuildUp(_) => None,
+        }
+    }
+
+    /// What the import left out or replaced (empty for a build-up), one
+    /// line each, for outputs.
+    pub fn notes(&self) -> &[String] {
+        match self {
+            FlightModel::Jsbsim(j) => &j.notes,
+            FlightModel::BuildUp(_) => &[],
+        }
+    }
+}
+
+impl AeroModel for FlightModel {
+    #[inline]
+    fn actions<D: Scalar>(&self, air: &AirData<D>) -> Actions<D> {
+        match self {
+            FlightModel::BuildUp(b) => b.actions(air),
+            FlightModel::Jsbsim(j) => j.actions(air),
+        }
+    }
+}
+
+impl ModelChecks for FlightModel {
+    fn check_domain(&self, air: &AirData<f64>) -> Result<()> {
+        match self {
+            FlightModel::BuildUp(b) => b.check_domain(air),
+            FlightModel::Jsbsim(j) => j.check_domain(air),
+        }
+    }
+    fn one_sided(&self, air: &AirData<f64>) -> Vec<String> {
+        match self {
+            FlightModel::BuildUp(b) => b.one_sided(air),
+            FlightModel::Jsbsim(j) => j.one_sided(air),
+        }
+    }
+    fn check_airspeed(&self, airspeed: f64) -> Result<()> {
+        match self {
+            FlightModel::BuildUp(b) => b.check_airspeed(airspeed),
+            FlightModel::Jsbsim(j) => j.check_airspeed(airspeed),
+        }
+    }
+    fn traced_domain(&self, air: &AirData<Sym>) -> Vec<TracedBound> {
+        match self {
+            FlightModel::BuildUp(b) => b.traced_domain(air),
+            FlightModel::Jsbsim(j) => j.traced_domain(air),
+        }
+    }
+    fn generated_kernels(&self) -> Option<&GeneratedKernels> {
+        match self {
+            FlightModel::BuildUp(b) => b.generated_kernels(),
+            FlightModel::Jsbsim(j) => j.generated_kernels(),
+        }
+    }
+}
+
+impl From<NonlinearAircraft<BuildUp>> for NonlinearAircraft<FlightModel> {
+    fn from(a: NonlinearAircraft<BuildUp>) -> Self {
+        a.map_model(FlightModel::BuildUp)
+    }
+}
+
+impl From<NonlinearAircraft<JsbsimModel>> for NonlinearAircraft<FlightModel> {
+    fn from(a: NonlinearAircraft<JsbsimModel>) -> Self {
+        a.map_model(|j| FlightModel::Jsbsim(Box::new(j)))
+    }
+}
