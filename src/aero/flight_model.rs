@@ -7,7 +7,7 @@
 use crate::aero::buildup::{BuildUp, GeneratedKernels, ModelChecks, NonlinearAircraft, TracedBound};
 use crate::aero::jsbsim::JsbsimModel;
 use crate::error::Result;
-use crate::model::aerodynamics::{Actions, AeroModel, AirData};
+use crate::model::aerodynamics::{Actions, AeroModel, AirData, N_CONTROLS};
 use crate::model::scalar::Scalar;
 use crate::model::symbolic::Sym;
 
@@ -78,6 +78,12 @@ impl ModelChecks for FlightModel {
         match self {
             FlightModel::BuildUp(b) => b.generated_kernels(),
             FlightModel::Jsbsim(j) => j.generated_kernels(),
+        }
+    }
+    fn start_controls(&self) -> Option<[f64; N_CONTROLS]> {
+        match self {
+            FlightModel::BuildUp(b) => b.start_controls(),
+            FlightModel::Jsbsim(j) => j.start_controls(),
         }
     }
 }

@@ -71,6 +71,14 @@ pub trait ModelChecks {
     fn generated_kernels(&self) -> Option<&GeneratedKernels> {
         None
     }
+
+    /// The controls `(dT, de, da, dr)` a trim starts from when the caller
+    /// gives no start, for a model whose inputs are not the bench start's
+    /// (a throttle of 0.5, surfaces at 0): a thrust in newtons, say. None
+    /// by default (the bench start).
+    fn start_controls(&self) -> Option<[f64; N_CONTROLS]> {
+        None
+    }
 }
 
 impl<T: ModelChecks> ModelChecks for &T {
@@ -88,6 +96,9 @@ impl<T: ModelChecks> ModelChecks for &T {
     }
     fn generated_kernels(&self) -> Option<&GeneratedKernels> {
         (**self).generated_kernels()
+    }
+    fn start_controls(&self) -> Option<[f64; N_CONTROLS]> {
+        (**self).start_controls()
     }
 }
 

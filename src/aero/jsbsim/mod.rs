@@ -25,7 +25,7 @@ pub mod table;
 
 use crate::aero::buildup::ModelChecks;
 use crate::error::{Error, Result};
-use crate::model::aerodynamics::{Actions, AeroModel, AirData};
+use crate::model::aerodynamics::{Actions, AeroModel, AirData, N_CONTROLS};
 use crate::model::scalar::{lift, Scalar};
 use catalogue::{Builtin, Flight};
 pub use expr::{Expr, PropId};
@@ -167,6 +167,9 @@ pub struct JsbsimModel {
     /// What the import left out or replaced, one line each (thrust as an
     /// input, products of inertia dropped, ...), for outputs.
     pub notes: Vec<String>,
+    /// The thrust (N per engine) a trim starts from: a tenth of the weight
+    /// shared by the engines, 0 without engines.
+    pub start_thrust: f64,
 }
 
 impl JsbsimModel {
@@ -287,5 +290,9 @@ impl ModelChecks for JsbsimModel {
 
     fn check_domain(&self, air: &AirData<f64>) -> Result<()> {
         self.check_airspeed(air.airspeed())
+    }
+
+    fn start_controls(&self) -> Option<[f64; N_CONTROLS]> {
+        Some([self.start_thrust, 0.0, 0.0, 0.0])
     }
 }

@@ -173,9 +173,70 @@ pub fn trim_in<A: AeroModel + ModelChecks, M: Atmosphere>(
     cond.validate_in(atm)?;
     // the air data have no derivative at (or near) zero airspeed
     ac.aero.check_airspeed(cond.airspeed)?;
+    if opts.start.is_some() {
+        return trim_from(ac, cond, opts, atm, false);
+    }
+    // the bench start, with the model's own start controls where it has
+    // them; when Newton fails from there (a basin that leads into a clamped
+    // table or a saturated surface), a few starts with the elevator
+    // deflected either way before giving up with the first failure
+    let hint = ac.aero.start_controls();
+    let base = TrimPoint {
+        controls: hint.unwrap_or(TrimPoint::default().controls),
+        ..TrimPoint::default()
+    };
+    let first = if hint.is_none() {
+        trim_from(ac, cond, opts, atm, true)
+    } else {
+        let o = TrimOptions {
+            start: Some(base),
+            ..opts.clone()
+        };
+        trim_from(ac, cond, &o, atm, true)
+    };
+    let Err(first_err @ crate::error::Error::TrimNotConverged { .. }) = first else {
+        return first;
+    };
+    for (alpha, de) in RETRY_STARTS {
+        let mut start = base;
+        start.alpha = alpha;
+        start.controls[1] = de;
+        let o = TrimOptions {
+            start: Some(start),
+            ..opts.clone()
+        };
+        if let Ok(t) = trim_from(ac, cond, &o, atm, true) {
+            return Ok(t);
+        }
+    }
+    Err(first_err)
+}
+
+/// The starts `(alpha, de)` (rad, or the model's own elevator input) tried
+/// when the bench start fails: Newton's basin from a start with the
+/// elevator at zero can lead past a surface's travel, where the pitching
+/// moment no longer depends on it.
+const RETRY_STARTS: [(f64, f64); 6] = [
+    (0.05, -0.2),
+    (0.05, 0.0),
+    (0.1, -0.3),
+    (0.05, 0.2),
+    (0.0, -0.4),
+    (0.15, -0.5),
+];
+
+/// [`trim_in`] from the start of `opts` (the bench start when none);
+/// `bench` applies the bench start's coordinated-turn relations to it.
+fn trim_from<A: AeroModel + ModelChecks, M: Atmosphere>(
+    ac: &NonlinearAircraft<A>,
+    cond: &FlightCondition,
+    opts: &TrimOptions,
+    atm: &M,
+    bench: bool,
+) -> Result<TrimResult> {
     let start = opts.start.unwrap_or_default();
     let air = atm.ambient(cond.altitude);
-    let (built, par) = build(cond, air, ac.g, &start, opts.start.is_none());
+    let (built, par) = build(cond, air, ac.g, &start, bench);
     // the condition goes into the result where it is built (setting it
     // afterwards moved the whole result once more)
     let c = Some(*cond);

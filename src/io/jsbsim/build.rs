@@ -34,10 +34,10 @@ use roxmltree::Node;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
-/// The standard gravity (m/s^2) the imported aircraft is given (JSBSim's
-/// own gravity model varies with latitude and altitude; the chapter's `g`
-/// is one constant).
-pub const STANDARD_GRAVITY: f64 = 9.80665;
+/// The gravity the imported aircraft is given: the standard gravity
+/// (m/s^2; JSBSim's own gravity model varies with latitude and altitude,
+/// the chapter's `g` is one constant).
+pub use crate::model::gravity::STANDARD_GRAVITY;
 
 /// The commands that are the model's four controls `(dT, de, da, dr)`, in
 /// that order: JSBSim's names.
@@ -615,6 +615,11 @@ pub(super) fn build(path: &Path, opts: &Options) -> Result<NonlinearAircraft<Jsb
             .collect(),
         aero_reads: resolved.reads,
         notes: g.notes,
+        start_thrust: if prop.engines.is_empty() {
+            0.0
+        } else {
+            0.1 * mb.weight * LBF / prop.engines.len() as f64
+        },
     };
     let j = mb.inertia * (SLUG * FT * FT);
     let mut jsb = jsb;
