@@ -39,6 +39,42 @@ impl FlightModel {
     }
 }
 
+/// The names of a JSBSim model's four inputs (the thrust input and
+/// JSBSim's pilot commands), in the order `(dT, de, da, dr)`.
+pub const JSBSIM_INPUTS: [&str; 4] = [
+    "thrust-input-N",
+    "fcs/elevator-cmd-norm",
+    "fcs/aileron-cmd-norm",
+    "fcs/rudder-cmd-norm",
+];
+
+/// The units of [`JSBSIM_INPUTS`].
+pub const JSBSIM_INPUT_UNITS: [&str; 4] = [
+    "N per engine",
+    "1 (command, -1..1)",
+    "1 (command, -1..1)",
+    "1 (command, -1..1)",
+];
+
+impl FlightModel {
+    /// The names of the model's inputs `(dT, de, da, dr)` for outputs: the
+    /// chapter's for a build-up, [`JSBSIM_INPUTS`] for a JSBSim model.
+    pub fn input_names(&self) -> [&'static str; 4] {
+        match self {
+            FlightModel::BuildUp(_) => crate::model::equations::input::NAMES,
+            FlightModel::Jsbsim(_) => JSBSIM_INPUTS,
+        }
+    }
+
+    /// The units of the inputs, for outputs.
+    pub fn input_units(&self) -> [&'static str; 4] {
+        match self {
+            FlightModel::BuildUp(_) => ["1 (throttle fraction)", "rad", "rad", "rad"],
+            FlightModel::Jsbsim(_) => JSBSIM_INPUT_UNITS,
+        }
+    }
+}
+
 impl AeroModel for FlightModel {
     #[inline]
     fn actions<D: Scalar>(&self, air: &AirData<D>) -> Actions<D> {

@@ -16,7 +16,7 @@ use crate::error::{Error, Result};
 use crate::io::aircraft_file::buildup;
 use crate::io::report::NamedSystem;
 use crate::model::atmosphere::FixedDensity;
-use crate::model::equations::{input, row, state};
+use crate::model::equations::{row, state};
 use crate::text;
 use clap::Args;
 use std::fmt::Write as _;
@@ -437,7 +437,7 @@ pub fn trim_json(ac: &NonlinearAircraft<FlightModel>, t: &TrimResult) -> serde_j
     st.insert("beta".into(), serde_json::json!(t.beta));
     st.insert("airspeed".into(), serde_json::json!(t.airspeed));
     let mut ct = serde_json::Map::new();
-    for (i, n) in input::NAMES.iter().enumerate() {
+    for (i, n) in ac.aero.input_names().iter().enumerate() {
         ct.insert((*n).into(), serde_json::json!(t.controls[i]));
     }
     let mut res = serde_json::Map::new();
@@ -459,13 +459,9 @@ pub fn trim_json(ac: &NonlinearAircraft<FlightModel>, t: &TrimResult) -> serde_j
         "one_sided": t.one_sided,
         "altitude": t.altitude,
         "rho": t.rho,
+        "notes": ac.aero.notes(),
     })
 }
-
-/// The unit of each control of [`input::NAMES`] in the text views: the
-/// throttle `dT` is a fraction of full thrust (1), the surfaces are
-/// deflections (rad).
-const CONTROL_UNITS: [&str; 4] = ["1 (throttle fraction)", "rad", "rad", "rad"];
 
 /// A readable trim report, numbers for people ([`text::human`]: 6
 /// significant digits, fixed-point from 1e-4 to below 1e6), angles in
@@ -505,10 +501,13 @@ pub fn trim_text(ac: &NonlinearAircraft<FlightModel>, t: &TrimResult) -> String 
     let _ = writeln!(s, "  beta   = {}", human_angle(t.beta));
     let _ = writeln!(s, "  Va     = {} m/s (airspeed)", human(t.airspeed));
     let _ = writeln!(s, "Controls:");
-    for (i, n) in input::NAMES.iter().enumerate() {
+    let units = ac.aero.input_units();
+    for (i, n) in ac.aero.input_names().iter().enumerate() {
         let lim = if t.at_limit[i] { "  AT LIMIT" } else { "" };
-        let unit = CONTROL_UNITS.get(i).copied().unwrap_or("1");
-        let _ = writeln!(s, "  {n:<6} = {}{lim}", value(t.controls[i], unit));
+        let _ = writeln!(s, "  {n:<6} = {}{lim}", value(t.controls[i], units[i]));
+    }
+    for n in ac.aero.notes() {
+        let _ = writeln!(s, "Note: {n}");
     }
     let _ = writeln!(s, "Residuals (scaled):");
     for (n, u, v) in t.residual.iter() {

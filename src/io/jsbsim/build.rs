@@ -39,14 +39,14 @@ use std::path::{Path, PathBuf};
 /// the chapter's `g` is one constant).
 pub use crate::model::gravity::STANDARD_GRAVITY;
 
-/// The commands that are the model's four controls `(dT, de, da, dr)`, in
-/// that order: JSBSim's names.
-pub const CONTROL_NAMES: [&str; 4] = [
-    "fcs/throttle-cmd-norm",
-    "fcs/elevator-cmd-norm",
-    "fcs/aileron-cmd-norm",
-    "fcs/rudder-cmd-norm",
-];
+/// The model's four inputs `(dT, de, da, dr)`, in that order: the thrust
+/// of each engine (N, along its thruster's axis: the engines are not
+/// modelled yet, so thrust is an input) and JSBSim's three pilot
+/// commands.
+pub const CONTROL_NAMES: [&str; 4] = crate::aero::flight_model::JSBSIM_INPUTS;
+
+/// The units of [`CONTROL_NAMES`], for outputs.
+pub const CONTROL_UNITS: [&str; 4] = crate::aero::flight_model::JSBSIM_INPUT_UNITS;
 
 /// How a JSBSim aircraft is loaded.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -344,6 +344,9 @@ const SURFACES: [&str; 7] = [
 /// A property JSBSim ties with a default value, which keeps it when nothing
 /// writes it.
 fn jsbsim_default(name: &str) -> Option<f64> {
+    if name.starts_with("fcs/throttle-cmd-norm") || name.starts_with("fcs/mixture-cmd-norm") {
+        return Some(0.0);
+    }
     let fcs_defaults = [
         "fcs/flap-cmd-norm",
         "fcs/speedbrake-cmd-norm",
