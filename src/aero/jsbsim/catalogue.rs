@@ -130,6 +130,23 @@ builtins! {
     HSlMeters => "position/h-sl-meters",
     /// Altitude above the ground (ft).
     HAgl => "position/h-agl-ft",
+    /// Equivalent airspeed (kt): `sqrt(2 qbar / rho_SL)` with JSBSim's
+    /// standard-day sea-level density.
+    VeKts => "velocities/ve-kts",
+    /// Reynolds number on the chord (1): `V cbar / nu`, the kinematic
+    /// viscosity by Sutherland's law at the temperature of the speed of
+    /// sound (FGAtmosphere's constants).
+    Reynolds => "aero/Re",
+}
+
+/// JSBSim's kilograms-to-slugs factor (FGJSBBase).
+const KG_TO_SLUG: f64 = 0.06852168;
+/// JSBSim's gas constant of dry air `Reng0 = Rstar / Mair` (ft lbf / (slug
+/// R)), computed as FGAtmosphere does.
+fn reng0() -> f64 {
+    let rstar = 8.31432 * KG_TO_SLUG / (FT * FT * 1.8);
+    let mair = 28.9645 * KG_TO_SLUG / 1000.0;
+    rstar / mair
 }
 
 /// The air data of one evaluation in JSBSim's units, from which the
@@ -242,6 +259,16 @@ impl<D: Scalar> Flight<D> {
             Builtin::SoundSpeed => self.sound,
             Builtin::HSl | Builtin::HAgl => self.h,
             Builtin::HSlMeters => self.h * FT,
+            Builtin::VeKts => {
+                let rho_sl = 2116.228 / (reng0() * 518.67);
+                let fps_to_kts = 1.0 / (1852.0 / (3600.0 * FT));
+                (self.rho * self.vt * self.vt * 0.5 * (2.0 / rho_sl)).sqrt() * fps_to_kts
+            }
+            Builtin::Reynolds => {
+                let t = self.sound * self.sound * (1.0 / (1.4 * reng0()));
+                let mu = t.powf(1.5) * 2.269690e-08 / (t + 198.72);
+                self.vt * self.metrics[2] * self.rho / mu
+            }
         }
     }
 }

@@ -381,6 +381,24 @@ fn jsbsim_default(name: &str) -> Option<f64> {
     None
 }
 
+/// Why a property JSBSim computes but flightlin does not model is read as
+/// 0 (JSBSim's value with the engines off and the attitude level), if it
+/// is one of those.
+fn held_at_zero(name: &str) -> Option<&'static str> {
+    if name.starts_with("propulsion/engine") || name.starts_with("propulsion/tank") {
+        return Some("the engines are not modelled (their value with the engines off)");
+    }
+    if name.starts_with("forces/fb") && name.ends_with("-prop-lbs")
+        || name.starts_with("moments/") && name.ends_with("-prop-lbsft")
+    {
+        return Some("the engines are not modelled (their value with the engines off)");
+    }
+    if name.starts_with("attitude/") {
+        return Some("the air data hold no attitude (wings level, zero pitch)");
+    }
+    None
+}
+
 /// For a surface position in one unit, the same position in JSBSim's other
 /// units that would give it: `(other name, expression of it)` candidates.
 fn surface_aliases(name: &str) -> Vec<(String, Box<dyn Fn(PropId) -> Expr>)> {
@@ -467,6 +485,51 @@ pub(super) fn build(path: &Path, opts: &Options) -> Result<NonlinearAircraft<Jsb
     ));
     for (i, ax) in ["x", "y", "z"].iter().enumerate() {
         g.held.push((format!("inertia/cg-{ax}-in"), mb.cg[i]));
+    }
+    // `<property value=...>` declarations of the other sections
+    // (FGModel::Load reads them in every model element)
+    for sec in elements(top) {
+        let tag = sec.tag_name().name();
+        if ["system", "flight_control", "autopilot"].contains(&tag) {
+            continue;
+        }
+        let dirs = if tag == "aerodynamics" { vec![dir.clone()] } else { system_dirs.clone() };
+        let mut decl = |c: &Ctx, n: Node| -> Result<()> {
+            for p in elements(n).filter(|p| p.tag_name().name() == "property") {
+                let name = canonical(&c.text(p));
+                let value = match p.attribute("value") {
+                    None => 0.0,
+                    Some(v) => super::xml::parse_number(v)
+                        .ok_or_else(|| c.err(p, format!("value `{v}` is not a finite number")))?,
+                };
+                g.held.push((name, value));
+            }
+            Ok(())
+        };
+        if sec.attribute("file").is_some() && tag == "aerodynamics" {
+            with_include(&ctx, sec, &dirs, &mut decl)?;
+        } else {
+            decl(&ctx, sec)?;
+        }
+    }
+    // the autopilot is left out: what it writes keeps its initial value
+    for ap in elements(top).filter(|c| c.tag_name().name() == "autopilot") {
+        let mut outs: Vec<String> = Vec::new();
+        with_include(&ctx, ap, &system_dirs, &mut |c, n| {
+            let mut scratch = Names::default();
+            let sec = fcs::section(c, n, &mut scratch)?;
+            for d in sec.declared {
+                g.held.push((d.name, d.value));
+            }
+            outs.extend(sec.defs.into_iter().map(|d| d.name));
+            Ok(())
+        })?;
+        for o in outs {
+            if !g.held.iter().any(|(n, _)| *n == o) {
+                g.held.push((o, 0.0));
+            }
+        }
+        g.notes.push("the <autopilot> is left out: the properties it writes keep their initial values".into());
     }
     for sys in elements(top).filter(|c| c.tag_name().name() == "system") {
         with_include(&ctx, sys, &system_dirs, &mut |c, n| {
@@ -633,17 +696,32 @@ pub(super) fn build(path: &Path, opts: &Options) -> Result<NonlinearAircraft<Jsb
             -mb.inertia[(1, 2)]
         ));
     }
-    let mass = MassProperties::new(
+    let (m_kg, jx, jy, jz, jxz) = (
         mb.weight / super::mass::SLUG_TO_LB * SLUG,
         j[(0, 0)],
         j[(1, 1)],
         j[(2, 2)],
         -j[(0, 2)],
-    )
-    .map_err(|e| Error::File {
-        path: path.display().to_string(),
-        reason: format!("<mass_balance>: {e}"),
-    })?;
+    );
+    let mass = match MassProperties::new(m_kg, jx, jy, jz, jxz) {
+        Ok(mp) => mp,
+        Err(e) => {
+            // JSBSim accepts any positive definite inertia; several of its
+            // aircraft have moments that no mass distribution has (one
+            // exceeds the sum of the other two): kept, and said
+            let pd = m_kg > 0.0 && jx > 0.0 && jy > 0.0 && jz > 0.0 && jx * jz > jxz * jxz;
+            if !pd || !(m_kg.is_finite() && jx.is_finite() && jy.is_finite() && jz.is_finite()) {
+                return Err(Error::File {
+                    path: path.display().to_string(),
+                    reason: format!("<mass_balance>: {e}"),
+                });
+            }
+            jsb.notes.push(format!(
+                "the inertia is kept as JSBSim uses it although no mass distribution has it: {e}"
+            ));
+            MassProperties { m: m_kg, jx, jy, jz, jxz }
+        }
+    };
     let geometry = Geometry {
         s: m.reference[0] * FT * FT,
         b: m.reference[1] * FT,
@@ -733,6 +811,10 @@ fn resolve(g: &mut Gathered, opts: &Options, roots: &[&Expr]) -> Result<Resolved
         }
         if let Some(v) = jsbsim_default(&name) {
             return Ok(Src::Fixed(PropSource::Held(v)));
+        }
+        if let Some(why) = held_at_zero(&name) {
+            g.notes.push(format!("{name} is read as 0: {why} (hold it with --set {name}=VALUE)"));
+            return Ok(Src::Fixed(PropSource::Held(0.0)));
         }
         let p = &g.names.places[id.index()];
         Err(Error::File {

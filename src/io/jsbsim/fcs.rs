@@ -177,9 +177,8 @@ fn times(a: Expr, b: Expr) -> Expr {
 /// property and its outputs.
 fn component(ctx: &Ctx, node: Node, names: &mut Names, out: &mut Section) -> Result<(), Error> {
     let kind = node.tag_name().name();
-    let Some(cname) = node.attribute("name") else {
-        return Err(ctx.err(node, "a component needs a name attribute"));
-    };
+    // a component without a name writes only its <output>s
+    let cname = node.attribute("name").unwrap_or("");
     let mut unsupported = None;
     let expr = match kind {
         "summer" => {
@@ -283,7 +282,11 @@ fn component(ctx: &Ctx, node: Node, names: &mut Names, out: &mut Section) -> Res
         None => expr,
     };
     let place = place_of(ctx, node);
-    let own = component_property(cname);
+    let own = if cname.trim().is_empty() {
+        format!("fcs/unnamed-{}", place.line)
+    } else {
+        component_property(cname)
+    };
     let mut targets = vec![own.clone()];
     for o in elements(node).filter(|c| c.tag_name().name() == "output") {
         let t = canonical(&ctx.text(o));
