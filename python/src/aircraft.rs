@@ -116,7 +116,11 @@ pub struct Aircraft {
 }
 
 impl Aircraft {
-    fn nonlinear(&self, py: Python<'_>, what: &str) -> PyResult<&Arc<NonlinearAircraft<FlightModel>>> {
+    fn nonlinear(
+        &self,
+        py: Python<'_>,
+        what: &str,
+    ) -> PyResult<&Arc<NonlinearAircraft<FlightModel>>> {
         match &self.kind {
             Kind::Nonlinear(ac) => Ok(ac),
             Kind::Derivative(_) => Err(input_error(

@@ -4,7 +4,9 @@
 //! every command and the Python package take either through the same
 //! generic code.
 
-use crate::aero::buildup::{BuildUp, GeneratedKernels, ModelChecks, NonlinearAircraft, TracedBound};
+use crate::aero::buildup::{
+    BuildUp, GeneratedKernels, ModelChecks, NonlinearAircraft, TracedBound,
+};
 use crate::aero::jsbsim::JsbsimModel;
 use crate::error::Result;
 use crate::model::aerodynamics::{Actions, AeroModel, AirData, N_CONTROLS};

@@ -85,17 +85,35 @@ fn control_index(name: &str, jsbsim: bool) -> Option<usize> {
 }
 
 fn parse_point(text: &str, line: usize, jsbsim: bool) -> Result<Point> {
-    let v: Value = serde_json::from_str(text)
-        .map_err(|e| bad(line, "(line)", format!("not JSON: {e}")))?;
+    let v: Value =
+        serde_json::from_str(text).map_err(|e| bad(line, "(line)", format!("not JSON: {e}")))?;
     let obj = v
         .as_object()
         .ok_or_else(|| bad(line, "(line)", "not a JSON object"))?;
     let known = [
-        "altitude", "airspeed", "alpha", "beta", "p", "q", "r", "phi", "theta", "psi",
-        "alphadot", "betadot", "rho", "speed_of_sound", "controls", "set",
+        "altitude",
+        "airspeed",
+        "alpha",
+        "beta",
+        "p",
+        "q",
+        "r",
+        "phi",
+        "theta",
+        "psi",
+        "alphadot",
+        "betadot",
+        "rho",
+        "speed_of_sound",
+        "controls",
+        "set",
     ];
     if let Some(k) = obj.keys().find(|k| !known.contains(&k.as_str())) {
-        return Err(bad(line, k, format!("unknown key (known: {})", known.join(", "))));
+        return Err(bad(
+            line,
+            k,
+            format!("unknown key (known: {})", known.join(", ")),
+        ));
     }
     let mut controls = [0.0; N_CONTROLS];
     if let Some(c) = obj.get("controls") {
@@ -109,33 +127,51 @@ fn parse_point(text: &str, line: usize, jsbsim: bool) -> Result<Point> {
                 } else {
                     input::NAMES.to_vec()
                 };
-                bad(line, &format!("controls.{k}"), format!("not an input (inputs: {})", names.join(", ")))
+                bad(
+                    line,
+                    &format!("controls.{k}"),
+                    format!("not an input (inputs: {})", names.join(", ")),
+                )
             })?;
-            controls[i] = x
-                .as_f64()
-                .filter(|x| x.is_finite())
-                .ok_or_else(|| bad(line, &format!("controls.{k}"), format!("`{x}` is not a finite number")))?;
+            controls[i] = x.as_f64().filter(|x| x.is_finite()).ok_or_else(|| {
+                bad(
+                    line,
+                    &format!("controls.{k}"),
+                    format!("`{x}` is not a finite number"),
+                )
+            })?;
         }
     }
     let mut set = Vec::new();
     if let Some(s) = obj.get("set") {
         if !jsbsim {
-            return Err(bad(line, "set", "only a JSBSim aircraft has properties to hold"));
+            return Err(bad(
+                line,
+                "set",
+                "only a JSBSim aircraft has properties to hold",
+            ));
         }
         let s = s
             .as_object()
             .ok_or_else(|| bad(line, "set", "not an object of property names and values"))?;
         for (k, x) in s {
-            let x = x
-                .as_f64()
-                .filter(|x| x.is_finite())
-                .ok_or_else(|| bad(line, &format!("set.{k}"), format!("`{x}` is not a finite number")))?;
+            let x = x.as_f64().filter(|x| x.is_finite()).ok_or_else(|| {
+                bad(
+                    line,
+                    &format!("set.{k}"),
+                    format!("`{x}` is not a finite number"),
+                )
+            })?;
             set.push((k.clone(), x));
         }
     }
     let airspeed = number(obj, "airspeed", line, None)?;
     if airspeed <= 0.0 {
-        return Err(bad(line, "airspeed", format!("must be positive, got {airspeed}")));
+        return Err(bad(
+            line,
+            "airspeed",
+            format!("must be positive, got {airspeed}"),
+        ));
     }
     let opt = |k: &str| -> Result<Option<f64>> {
         obj.get(k).map(|_| number(obj, k, line, None)).transpose()
@@ -149,7 +185,11 @@ fn parse_point(text: &str, line: usize, jsbsim: bool) -> Result<Point> {
     let sound = opt("speed_of_sound")?;
     if let Some(a) = sound {
         if a <= 0.0 {
-            return Err(bad(line, "speed_of_sound", format!("must be positive, got {a}")));
+            return Err(bad(
+                line,
+                "speed_of_sound",
+                format!("must be positive, got {a}"),
+            ));
         }
     }
     for k in ["phi", "theta", "psi"] {
@@ -190,12 +230,14 @@ fn air_data(pt: &Point, line: usize) -> Result<AirData<f64>> {
     );
     let rho = match pt.rho {
         Some(r) => r,
-        None => atmosphere::density_checked(pt.altitude).map_err(|e| bad(line, "altitude", e.to_string()))?,
+        None => atmosphere::density_checked(pt.altitude)
+            .map_err(|e| bad(line, "altitude", e.to_string()))?,
     };
     let sound = match pt.sound {
         Some(a) => a,
         None => {
-            atmosphere::check_altitude(pt.altitude).map_err(|e| bad(line, "altitude", e.to_string()))?;
+            atmosphere::check_altitude(pt.altitude)
+                .map_err(|e| bad(line, "altitude", e.to_string()))?;
             atmosphere::speed_of_sound(pt.altitude)
         }
     };
@@ -221,7 +263,10 @@ fn output(ac: &NonlinearAircraft<FlightModel>, air: &AirData<f64>) -> Value {
             let [a, t] = j.split_actions(air, &vals);
             let mut props = BTreeMap::new();
             for id in &j.aero_reads {
-                props.insert(j.table.props[id.index()].name.clone(), json!(vals[id.index()]));
+                props.insert(
+                    j.table.props[id.index()].name.clone(),
+                    json!(vals[id.index()]),
+                );
             }
             (a, t, Some(props))
         }

@@ -186,7 +186,11 @@ fn modes_of_the_twelve_state_model() {
         env!("CARGO_MANIFEST_DIR"),
         "/aircraft/trainer.toml"
     ))
-    .unwrap();
+    .unwrap()
+    .into();
+    let ac: flightlin::aero::buildup::NonlinearAircraft<
+        flightlin::aero::flight_model::FlightModel,
+    > = ac;
     let lib = flightlin::cli::modes::twelve_state_report(
         &ac,
         &flightlin::analysis::trim::FlightCondition::level(60.0, 1000.0),

@@ -29,6 +29,7 @@ mod interrupt;
 mod jacobians;
 mod jet;
 mod jet_constants;
+mod jsbsim;
 mod kinematics;
 mod layers;
 mod loader_bytes;

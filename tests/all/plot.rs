@@ -344,11 +344,14 @@ fn twelve_state_modes_w2() -> flightlin::analysis::modes::TwelveStateModes {
         "/aircraft/trainer.toml"
     ))
     .unwrap();
-    let r = flightlin::cli::modes::twelve_state_report(
-        &ac,
-        &flightlin::analysis::trim::FlightCondition::level(60.0, 1000.0),
-    )
-    .unwrap();
+    let r =
+        flightlin::cli::modes::twelve_state_report(
+            &flightlin::aero::buildup::NonlinearAircraft::<
+                flightlin::aero::flight_model::FlightModel,
+            >::from(ac.clone()),
+            &flightlin::analysis::trim::FlightCondition::level(60.0, 1000.0),
+        )
+        .unwrap();
     r.modes
 }
 

@@ -259,7 +259,15 @@ fn json_stays_lossless() {
     assert_eq!(code, 0, "{err}");
     assert_eq!(
         out,
-        format!("{}\n", flightlin::cli::flight::trim_json(&ac, &t))
+        format!(
+            "{}\n",
+            flightlin::cli::flight::trim_json(
+                &flightlin::aero::buildup::NonlinearAircraft::<
+                    flightlin::aero::flight_model::FlightModel,
+                >::from(ac.clone()),
+                &t
+            )
+        )
     );
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     let theta = v["state"]["theta"].to_string();

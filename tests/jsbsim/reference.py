@@ -124,7 +124,7 @@ class Harness:
     # -- evaluation -------------------------------------------------------
     def snapshot(self, extra):
         f = self.fdm
-        return tuple(f[p] for p in FORCE_PROPS + BASE_PROPS + extra)
+        return tuple(f[p] if self.pm.hasNode(p) else 0.0 for p in FORCE_PROPS + BASE_PROPS + extra)
 
     def evaluate(self, st):
         t0 = time.perf_counter()
@@ -203,7 +203,7 @@ class Harness:
             prev = cur
         f.set_trim_status(False)
 
-        g = lambda p: f[p]
+        g = lambda p: f[p] if self.pm.hasNode(p) else 0.0
         out = {
             "aero_force": [g("forces/fbx-aero-lbs") * LBF,
                            g("forces/fby-aero-lbs") * LBF,

@@ -493,7 +493,11 @@ pub(super) fn build(path: &Path, opts: &Options) -> Result<NonlinearAircraft<Jsb
         if ["system", "flight_control", "autopilot"].contains(&tag) {
             continue;
         }
-        let dirs = if tag == "aerodynamics" { vec![dir.clone()] } else { system_dirs.clone() };
+        let dirs = if tag == "aerodynamics" {
+            vec![dir.clone()]
+        } else {
+            system_dirs.clone()
+        };
         let mut decl = |c: &Ctx, n: Node| -> Result<()> {
             for p in elements(n).filter(|p| p.tag_name().name() == "property") {
                 let name = canonical(&c.text(p));
@@ -529,7 +533,10 @@ pub(super) fn build(path: &Path, opts: &Options) -> Result<NonlinearAircraft<Jsb
                 g.held.push((o, 0.0));
             }
         }
-        g.notes.push("the <autopilot> is left out: the properties it writes keep their initial values".into());
+        g.notes.push(
+            "the <autopilot> is left out: the properties it writes keep their initial values"
+                .into(),
+        );
     }
     for sys in elements(top).filter(|c| c.tag_name().name() == "system") {
         with_include(&ctx, sys, &system_dirs, &mut |c, n| {
@@ -719,7 +726,13 @@ pub(super) fn build(path: &Path, opts: &Options) -> Result<NonlinearAircraft<Jsb
             jsb.notes.push(format!(
                 "the inertia is kept as JSBSim uses it although no mass distribution has it: {e}"
             ));
-            MassProperties { m: m_kg, jx, jy, jz, jxz }
+            MassProperties {
+                m: m_kg,
+                jx,
+                jy,
+                jz,
+                jxz,
+            }
         }
     };
     let geometry = Geometry {
@@ -813,7 +826,9 @@ fn resolve(g: &mut Gathered, opts: &Options, roots: &[&Expr]) -> Result<Resolved
             return Ok(Src::Fixed(PropSource::Held(v)));
         }
         if let Some(why) = held_at_zero(&name) {
-            g.notes.push(format!("{name} is read as 0: {why} (hold it with --set {name}=VALUE)"));
+            g.notes.push(format!(
+                "{name} is read as 0: {why} (hold it with --set {name}=VALUE)"
+            ));
             return Ok(Src::Fixed(PropSource::Held(0.0)));
         }
         let p = &g.names.places[id.index()];

@@ -1,0 +1,239 @@
+//! The JSBSim import (`io::jsbsim`) on a small hand-written aircraft
+//! (tests/data/jsbsim/aircraft/mini): its actions against the formulas
+//! worked by hand from the file (FGAerodynamics' wind-to-body rotation,
+//! the moment transfer from the AERORP to the CG, the zero-centered
+//! aerosurface_scale, the steady cl-squared), the commands downstream, and
+//! every kind of bad input as a typed error naming file and line, exit
+//! status 2. The comparison with JSBSim itself at random states of the
+//! fleet is `tests/jsbsim/compare.py` (run by `.ci/run`).
+
+use flightlin::model::aerodynamics::{AirData, Ambient};
+use nalgebra::{SVector, Vector3};
+use std::process::Command;
+
+const MINI: &str = "tests/data/jsbsim/aircraft/mini/mini.xml";
+
+fn flightlin(args: &[&str], stdin: &str) -> std::process::Output {
+    use std::io::Write;
+    let mut c = Command::new(env!("CARGO_BIN_EXE_flightlin"))
+        .args(args)
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("run flightlin");
+    // a run that fails early stops reading: a broken pipe is no error here
+    let _ = c.stdin.take().expect("stdin").write_all(stdin.as_bytes());
+    c.wait_with_output().expect("wait")
+}
+
+#[test]
+fn mini_actions_equal_the_hand_formulas() {
+    let ac = flightlin::io::jsbsim::load(MINI).expect("load");
+    let (v, alpha, q, rho, de_cmd) = (50.0_f64, 0.1_f64, 0.2_f64, 1.2_f64, 0.5_f64);
+    let air = AirData::new(
+        Vector3::new(v * alpha.cos(), 0.0, v * alpha.sin()),
+        Vector3::new(0.0, q, 0.0),
+        Vector3::zeros(),
+        SVector::from([1000.0, de_cmd, 0.0, 0.0]),
+        Ambient::at(0.0, rho, 340.0),
+    );
+    let vals = ac.aero.properties(&air);
+    let [aero, thrust] = ac.aero.split_actions(&air, &vals);
+    // by hand, in JSBSim's units
+    let ft: f64 = 0.3048;
+    let lbf = 4.4482216152605;
+    let rho_sl = rho / (14.593902937206364 / ft.powi(3));
+    let vf = v / ft;
+    let qbar = 0.5 * rho_sl * vf * vf;
+    let (s, c) = (200.0, 5.0);
+    let cl = 0.2 + (1.5 - 0.2) * (alpha - 0.0) / 0.3;
+    let cd = 0.03 + 0.05 * cl * cl;
+    let de = de_cmd * 0.2; // zero-centered: the positive half maps to max
+    let cm = -0.5 * alpha - 1.2 * de - 8.0 * (c / (2.0 * vf)) * q;
+    let (lift, drag, m_arp) = (qbar * s * cl, qbar * s * cd, qbar * s * c * cm);
+    let fx = -drag * alpha.cos() + lift * alpha.sin();
+    let fz = -drag * alpha.sin() - lift * alpha.cos();
+    // the CG of the empty aircraft (96, 0, -2) in and the tank's 300 lbs
+    // at (108, 0, 0) in; AERORP - CG in body axes (ft): x and z negated
+    let cg_x = (96.0 * 3000.0 + 108.0 * 300.0) / 3300.0;
+    let cg_z = (-2.0 * 3000.0) / 3300.0;
+    let (rx, rz) = (-(100.0 - cg_x) / 12.0, -(0.0 - cg_z) / 12.0);
+    let m_cg = m_arp + rz * fx - rx * fz;
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs().max(1.0);
+    assert!(
+        close(aero.force.x, fx * lbf),
+        "{} vs {}",
+        aero.force.x,
+        fx * lbf
+    );
+    assert!(
+        close(aero.force.z, fz * lbf),
+        "{} vs {}",
+        aero.force.z,
+        fz * lbf
+    );
+    assert!(aero.force.y.abs() < 1e-12);
+    assert!(
+        close(aero.moment.y, m_cg * lbf * ft),
+        "{} vs {}",
+        aero.moment.y,
+        m_cg * lbf * ft
+    );
+    // the engine: 1000 N along (cos 2deg, 0, -sin 2deg), 12 in below the CG
+    // of the empty aircraft plus the tank (CG x = (96*3000 + 108*300)/3300)
+    let d = 2.0_f64.to_radians();
+    assert!(close(thrust.force.x, 1000.0 * d.cos()));
+    assert!(close(thrust.force.z, -1000.0 * d.sin()));
+    let (px, pz) = (-(96.0 - cg_x) / 12.0 * ft, -(-14.0 - cg_z) / 12.0 * ft);
+    let my = pz * thrust.force.x - px * thrust.force.z;
+    assert!(close(thrust.moment.y, my), "{} vs {my}", thrust.moment.y);
+    // mass: 3300 lbm
+    assert!(close(ac.mass.m, 3300.0 / 32.174049 * 14.593902937206364));
+}
+
+#[test]
+fn mini_trims_linearizes_and_names_its_inputs() {
+    let out = flightlin(
+        &[
+            "trim",
+            MINI,
+            "--speed",
+            "60",
+            "--altitude",
+            "500",
+            "--format",
+            "json",
+        ],
+        "",
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+    let c = &v["controls"];
+    assert!(c["thrust-input-N"].as_f64().expect("thrust") > 0.0);
+    assert!(c["fcs/elevator-cmd-norm"].as_f64().is_some());
+    assert!(v["max_residual"].as_f64().expect("residual") < 1e-9);
+    let out = flightlin(&["modes", MINI, "--speed", "60", "--altitude", "500"], "");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(String::from_utf8_lossy(&out.stdout).contains("short period"));
+}
+
+#[test]
+fn set_holds_a_property_and_cuts_what_writes_it() {
+    let pt = r#"{"altitude":0,"airspeed":50,"alpha":0.1,"beta":0,"controls":{"fcs/elevator-cmd-norm":0.5}}"#;
+    let out = flightlin(
+        &[
+            "actions",
+            MINI,
+            "--points",
+            "-",
+            "--set",
+            "fcs/elevator-pos-rad=-0.05",
+        ],
+        pt,
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+    assert_eq!(
+        v["properties"]["fcs/elevator-pos-rad"].as_f64(),
+        Some(-0.05)
+    );
+    let out = flightlin(
+        &["actions", MINI, "--points", "-", "--set", "fcs/no-such=1"],
+        pt,
+    );
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("fcs/no-such"));
+}
+
+/// Write a broken copy of the mini aircraft and check the error.
+fn broken(edit: impl Fn(&str) -> String, expect: &[&str]) {
+    let dir = tempdir();
+    let d = dir.join("aircraft/bad");
+    std::fs::create_dir_all(d.join("Systems")).expect("mkdir");
+    std::fs::create_dir_all(d.join("Engines")).expect("mkdir");
+    let src = "tests/data/jsbsim/aircraft/mini";
+    for f in ["Systems/fcs.xml", "Engines/jet.xml", "Engines/direct.xml"] {
+        std::fs::copy(format!("{src}/{f}"), d.join(f)).expect("copy");
+    }
+    let text = std::fs::read_to_string(MINI).expect("read");
+    let path = d.join("bad.xml");
+    std::fs::write(&path, edit(&text)).expect("write");
+    let out = flightlin(&["trim", path.to_str().expect("utf8"), "--speed", "60"], "");
+    assert_eq!(
+        out.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(out.stdout.is_empty());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("bad.xml") || err.contains("fcs"), "{err}");
+    for e in expect {
+        assert!(err.contains(e), "`{e}` not in: {err}");
+    }
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+fn tempdir() -> std::path::PathBuf {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    static N: AtomicUsize = AtomicUsize::new(0);
+    let d = std::env::temp_dir().join(format!(
+        "flightlin-jsbsim-{}-{}",
+        std::process::id(),
+        N.fetch_add(1, Ordering::SeqCst)
+    ));
+    std::fs::create_dir_all(&d).expect("tempdir");
+    d
+}
+
+#[test]
+fn bad_files_are_typed_errors_naming_file_line_and_element() {
+    broken(|t| t.replace("</metrics>", "<metrics>"), &["malformed XML"]);
+    broken(
+        |t| {
+            t.replacen("<product>", "<frobnicate>", 1)
+                .replacen("</product>", "</frobnicate>", 1)
+        },
+        &["line", "frobnicate"],
+    );
+    broken(
+        |t| t.replace("file=\"fcs\"", "file=\"nofcs\""),
+        &["nofcs", "not found"],
+    );
+    broken(
+        |t| {
+            t.replace(
+                "<property>metrics/cbarw-ft</property>",
+                "<property>aero/undefined-thing</property>",
+            )
+        },
+        &["aero/undefined-thing", "line"],
+    );
+    broken(|t| t.replace("0.3   1.5", "-0.5   1.5"), &["line"]);
+    broken(
+        |t| t.replace("unit=\"FT2\"", "unit=\"FURLONG2\""),
+        &["FURLONG2"],
+    );
+    broken(
+        |t| {
+            t.replace(
+                "<emptywt unit=\"LBS\"> 3000 </emptywt>",
+                "<emptywt unit=\"LBS\"> -3 </emptywt>",
+            )
+        },
+        &["emptywt"],
+    );
+}
