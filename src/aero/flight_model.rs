@@ -17,7 +17,7 @@ use crate::model::symbolic::Sym;
 #[derive(Debug, Clone, PartialEq)]
 pub enum FlightModel {
     /// A coefficient build-up (flightlin's TOML).
-    BuildUp(BuildUp),
+    BuildUp(Box<BuildUp>),
     /// A JSBSim aircraft (`aircraft/NAME/NAME.xml`).
     Jsbsim(Box<JsbsimModel>),
 }
@@ -128,7 +128,7 @@ impl ModelChecks for FlightModel {
 
 impl From<NonlinearAircraft<BuildUp>> for NonlinearAircraft<FlightModel> {
     fn from(a: NonlinearAircraft<BuildUp>) -> Self {
-        a.map_model(FlightModel::BuildUp)
+        a.map_model(|b| FlightModel::BuildUp(Box::new(b)))
     }
 }
 

@@ -190,7 +190,7 @@ pub fn trim_in<A: AeroModel + ModelChecks, M: Atmosphere>(
     } else {
         let o = TrimOptions {
             start: Some(base),
-            ..opts.clone()
+            ..*opts
         };
         trim_from(ac, cond, &o, atm, true)
     };
@@ -203,7 +203,7 @@ pub fn trim_in<A: AeroModel + ModelChecks, M: Atmosphere>(
         start.controls[1] = de;
         let o = TrimOptions {
             start: Some(start),
-            ..opts.clone()
+            ..*opts
         };
         if let Ok(t) = trim_from(ac, cond, &o, atm, true) {
             return Ok(t);

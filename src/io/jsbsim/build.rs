@@ -401,8 +401,11 @@ fn held_at_zero(name: &str) -> Option<&'static str> {
 
 /// For a surface position in one unit, the same position in JSBSim's other
 /// units that would give it: `(other name, expression of it)` candidates.
-fn surface_aliases(name: &str) -> Vec<(String, Box<dyn Fn(PropId) -> Expr>)> {
-    let mut out: Vec<(String, Box<dyn Fn(PropId) -> Expr>)> = Vec::new();
+/// A surface position in another unit and the expression of this one in it.
+type Alias = (String, Box<dyn Fn(PropId) -> Expr>);
+
+fn surface_aliases(name: &str) -> Vec<Alias> {
+    let mut out: Vec<Alias> = Vec::new();
     let Some(s) = name.strip_prefix("fcs/") else {
         return out;
     };
@@ -549,7 +552,7 @@ pub(super) fn build(path: &Path, opts: &Options) -> Result<NonlinearAircraft<Jsb
         })?;
     }
     let aero = ctx.need(top, "aerodynamics")?;
-    with_include(&ctx, aero, &[dir.clone()], &mut |c, n| {
+    with_include(&ctx, aero, std::slice::from_ref(&dir), &mut |c, n| {
         read_aero(c, n, &mut g)
     })?;
     if g.force_axes == Some(ForceAxes::LiftDrag) && g.moment_axes.is_none() {
@@ -717,7 +720,7 @@ pub(super) fn build(path: &Path, opts: &Options) -> Result<NonlinearAircraft<Jsb
             // aircraft have moments that no mass distribution has (one
             // exceeds the sum of the other two): kept, and said
             let pd = m_kg > 0.0 && jx > 0.0 && jy > 0.0 && jz > 0.0 && jx * jz > jxz * jxz;
-            if !pd || !(m_kg.is_finite() && jx.is_finite() && jy.is_finite() && jz.is_finite()) {
+            if !(pd && m_kg.is_finite() && jx.is_finite() && jy.is_finite() && jz.is_finite()) {
                 return Err(Error::File {
                     path: path.display().to_string(),
                     reason: format!("<mass_balance>: {e}"),
@@ -945,8 +948,8 @@ fn resolve(g: &mut Gathered, opts: &Options, roots: &[&Expr]) -> Result<Resolved
     let mut props = Vec::new();
     let mut reached: Vec<PropId> = Vec::new();
     let mut add = |id: PropId, reached: &mut Vec<PropId>| {
-        if !map.contains_key(&id) {
-            map.insert(id, PropId(reached.len() as u32));
+        if let std::collections::hash_map::Entry::Vacant(e) = map.entry(id) {
+            e.insert(PropId(reached.len() as u32));
             reached.push(id);
         }
     };

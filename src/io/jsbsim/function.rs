@@ -262,17 +262,15 @@ fn check_sorted(ctx: &Ctx, node: Node, what: &str, bp: &[f64]) -> Result<(), Err
     Ok(())
 }
 
+/// A block's column breakpoints, row breakpoints and values row by row.
+type Block = (Vec<f64>, Vec<f64>, Vec<f64>);
+
 /// A 2-D block (or a 1-D table with one column): the column breakpoints
 /// (none for 1-D), the row breakpoints, the values row by row.
-fn block(
-    ctx: &Ctx,
-    node: Node,
-    lines: &[Vec<f64>],
-    two_d: bool,
-) -> Result<(Vec<f64>, Vec<f64>, Vec<f64>), Error> {
+fn block(ctx: &Ctx, node: Node, lines: &[Vec<f64>], two_d: bool) -> Result<Block, Error> {
     let tokens: Vec<f64> = lines.iter().flatten().copied().collect();
     if !two_d {
-        if tokens.len() % 2 != 0 || tokens.is_empty() {
+        if !tokens.len().is_multiple_of(2) || tokens.is_empty() {
             return Err(ctx.err(
                 node,
                 format!(
@@ -292,7 +290,7 @@ fn block(
     check_sorted(ctx, node, "column", &cols)?;
     let rest: Vec<f64> = lines[1..].iter().flatten().copied().collect();
     let w = cols.len() + 1;
-    if rest.is_empty() || rest.len() % w != 0 {
+    if rest.is_empty() || !rest.len().is_multiple_of(w) {
         return Err(ctx.err(
             node,
             format!(
