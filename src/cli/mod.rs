@@ -39,6 +39,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 pub mod actions;
 pub mod codegen;
 pub mod flight;
+pub mod load;
 pub mod modes;
 pub mod tools;
 use std::ffi::OsString;
