@@ -18,11 +18,10 @@
 use super::flight::load_nonlinear;
 use crate::aero::buildup::NonlinearAircraft;
 use crate::aero::flight_model::FlightModel;
+use crate::analysis::outputs::body_velocity;
 use crate::error::{Error, Result};
-use crate::io::jsbsim::CONTROL_NAMES;
 use crate::model::aerodynamics::{Actions, AeroModel, AirData, Ambient, N_CONTROLS};
 use crate::model::atmosphere;
-use crate::model::equations::input;
 use clap::Args;
 use nalgebra::{SVector, Vector3};
 use serde_json::{json, Map, Value};
@@ -74,17 +73,9 @@ fn number(obj: &Map<String, Value>, key: &str, line: usize, default: Option<f64>
     }
 }
 
-/// The control index of an input name: the chapter's `dT`, `de`, `da`,
-/// `dr`, or, for a JSBSim file, its command property.
-fn control_index(name: &str, jsbsim: bool) -> Option<usize> {
-    if jsbsim {
-        CONTROL_NAMES.iter().position(|c| *c == name)
-    } else {
-        input::NAMES.iter().position(|c| *c == name)
-    }
-}
-
-fn parse_point(text: &str, line: usize, jsbsim: bool) -> Result<Point> {
+/// One input line; `inputs` are the model's input names
+/// ([`FlightModel::input_names`]), `jsbsim` whether it has properties.
+fn parse_point(text: &str, line: usize, inputs: &[&str; 4], jsbsim: bool) -> Result<Point> {
     let v: Value =
         serde_json::from_str(text).map_err(|e| bad(line, "(line)", format!("not JSON: {e}")))?;
     let obj = v
@@ -121,16 +112,11 @@ fn parse_point(text: &str, line: usize, jsbsim: bool) -> Result<Point> {
             .as_object()
             .ok_or_else(|| bad(line, "controls", "not an object of input names and values"))?;
         for (k, x) in c {
-            let i = control_index(k, jsbsim).ok_or_else(|| {
-                let names: Vec<&str> = if jsbsim {
-                    CONTROL_NAMES.to_vec()
-                } else {
-                    input::NAMES.to_vec()
-                };
+            let i = inputs.iter().position(|c| c == k).ok_or_else(|| {
                 bad(
                     line,
                     &format!("controls.{k}"),
-                    format!("not an input (inputs: {})", names.join(", ")),
+                    format!("not an input (inputs: {})", inputs.join(", ")),
                 )
             })?;
             controls[i] = x.as_f64().filter(|x| x.is_finite()).ok_or_else(|| {
@@ -221,7 +207,7 @@ fn air_data(pt: &Point, line: usize) -> Result<AirData<f64>> {
     let (sb, cb) = pt.beta.sin_cos();
     let v = pt.airspeed;
     let uw = v * cb;
-    let vel = Vector3::new(uw * ca, v * sb, uw * sa);
+    let vel = body_velocity(&Vector3::new(v, pt.alpha, pt.beta));
     let uw_dot = -v * sb * pt.betadot;
     let v_dot = Vector3::new(
         uw_dot * ca - uw * sa * pt.alphadot,
@@ -262,11 +248,8 @@ fn output(ac: &NonlinearAircraft<FlightModel>, air: &AirData<f64>) -> Value {
             let vals = j.properties(air);
             let [a, t] = j.split_actions(air, &vals);
             let mut props = BTreeMap::new();
-            for id in &j.aero_reads {
-                props.insert(
-                    j.table.props[id.index()].name.clone(),
-                    json!(vals[id.index()]),
-                );
+            for (p, v) in j.table.props.iter().zip(&vals) {
+                props.insert(p.name.clone(), json!(v));
             }
             (a, t, Some(props))
         }
@@ -288,6 +271,7 @@ fn output(ac: &NonlinearAircraft<FlightModel>, air: &AirData<f64>) -> Value {
 pub fn actions_cmd(a: &ActionsArgs) -> Result<String> {
     let base = load_nonlinear(&a.file)?;
     let jsbsim = base.aero.jsbsim().is_some();
+    let inputs = base.aero.input_names();
     let reader: Box<dyn BufRead> = if a.points.as_os_str() == "-" {
         Box::new(std::io::BufReader::new(std::io::stdin()))
     } else {
@@ -310,7 +294,7 @@ pub fn actions_cmd(a: &ActionsArgs) -> Result<String> {
         if line.trim().is_empty() {
             continue;
         }
-        let pt = parse_point(&line, n, jsbsim)?;
+        let pt = parse_point(&line, n, &inputs, jsbsim)?;
         let air = air_data(&pt, n)?;
         let ac = if pt.set.is_empty() {
             &base

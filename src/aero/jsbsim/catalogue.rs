@@ -226,7 +226,7 @@ impl<D: Scalar> Flight<D> {
     /// The value of a built-in property.
     pub fn value(&self, b: Builtin) -> D {
         let deg = 180.0 / std::f64::consts::PI;
-        let abs = |x: D| D::select(x, crate::model::symbolic::Cmp::Lt, 0.0, || -x, || x);
+        let abs = super::expr::abs::<D>;
         let [u, v, w] = self.uvw;
         match b {
             Builtin::AlphaRad => self.alpha,

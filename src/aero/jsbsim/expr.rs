@@ -66,37 +66,6 @@ pub enum Unary {
     Ceil,
 }
 
-/// A comparison of two expressions, 1 where it holds, else 0.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Compare {
-    /// `lt`, `LT`: `a < b`.
-    Lt,
-    /// `le`, `LE`: `a <= b`.
-    Le,
-    /// `gt`, `GT`: `a > b`.
-    Gt,
-    /// `ge`, `GE`: `a >= b`.
-    Ge,
-    /// `eq`, `EQ`: `a == b`.
-    Eq,
-    /// `nq`, `NE`: `a != b`.
-    Ne,
-}
-
-impl Compare {
-    /// The comparison of the difference `a - b` with 0.
-    fn cmp(self) -> Cmp {
-        match self {
-            Compare::Lt => Cmp::Lt,
-            Compare::Le => Cmp::Le,
-            Compare::Gt => Cmp::Gt,
-            Compare::Ge => Cmp::Ge,
-            Compare::Eq => Cmp::Eq,
-            Compare::Ne => Cmp::Ne,
-        }
-    }
-}
-
 /// An expression over the properties of a JSBSim model (JSBSim's units:
 /// ft, lbf, slug, s, rad unless a property's name says otherwise).
 #[derive(Debug, Clone, PartialEq)]
@@ -129,8 +98,9 @@ pub enum Expr {
     Max(Vec<Expr>),
     /// `avg`: the mean of the arguments.
     Avg(Vec<Expr>),
-    /// A comparison, 1 or 0.
-    Compare(Compare, Box<Expr>, Box<Expr>),
+    /// A comparison `a op b`, 1 or 0 (`lt`, `le`, `gt`, `ge`, `eq`,
+    /// `nq`).
+    Compare(Cmp, Box<Expr>, Box<Expr>),
     /// `and`: 1 when every argument is nonzero.
     And(Vec<Expr>),
     /// `or`: 1 when any argument is nonzero.
@@ -149,8 +119,14 @@ pub enum Expr {
 
 /// `1` where `a op b`, else `0`.
 #[inline]
-fn test<D: Scalar>(a: D, b: D, op: Compare) -> D {
-    D::select(a - b, op.cmp(), 0.0, || lift(1.0), || lift(0.0))
+fn test<D: Scalar>(a: D, b: D, op: Cmp) -> D {
+    D::select(a - b, op, 0.0, || lift(1.0), || lift(0.0))
+}
+
+/// `|x|`, a select the tracer sees.
+#[inline]
+pub fn abs<D: Scalar>(x: D) -> D {
+    D::select(x, Cmp::Lt, 0.0, || -x, || x)
 }
 
 /// `a` where `c` is nonzero, else `b`.
@@ -230,7 +206,11 @@ impl Expr {
             Expr::Max(args) => fold(args, vals, max2),
             Expr::Avg(args) => {
                 let n = args.len().max(1) as f64;
-                Expr::Sum(args.clone()).eval::<D>(vals) / n
+                let mut s: D = lift(0.0);
+                for a in args {
+                    s += a.eval(vals);
+                }
+                s / n
             }
             Expr::Compare(op, a, b) => test(a.eval(vals), b.eval(vals), *op),
             Expr::And(args) => {
@@ -358,7 +338,7 @@ fn fold<D: Scalar>(args: &[Expr], vals: &[D], f: fn(D, D) -> D) -> D {
 /// A function of one argument.
 fn unary<D: Scalar>(op: Unary, x: D) -> D {
     match op {
-        Unary::Abs => D::select(x, Cmp::Lt, 0.0, || -x, || x),
+        Unary::Abs => abs(x),
         Unary::Sin => sin_cos(x).0,
         Unary::Cos => sin_cos(x).1,
         Unary::Tan => x.tan(),

@@ -161,9 +161,6 @@ pub struct JsbsimModel {
     pub metrics: [f64; 3],
     /// The thrusters.
     pub thrusters: Vec<Thruster>,
-    /// The properties the aerodynamics read (directly or through the
-    /// flight controls), for outputs.
-    pub aero_reads: Vec<PropId>,
     /// What the import left out or replaced, one line each (thrust as an
     /// input, products of inertia dropped, ...), for outputs.
     pub notes: Vec<String>,
@@ -176,7 +173,18 @@ impl JsbsimModel {
     /// The values of every property at the air data (index [`PropId`]),
     /// JSBSim's units.
     pub fn properties<D: Scalar>(&self, air: &AirData<D>) -> Vec<D> {
-        let flight = Flight::new(air, self.metrics, self.arp_from_cg.z);
+        self.values(air, &self.flight(air))
+    }
+
+    /// The air data in JSBSim's units.
+    #[inline]
+    fn flight<D: Scalar>(&self, air: &AirData<D>) -> Flight<D> {
+        Flight::new(air, self.metrics, self.arp_from_cg.z)
+    }
+
+    /// [`JsbsimModel::properties`] with the air data already in JSBSim's
+    /// units.
+    fn values<D: Scalar>(&self, air: &AirData<D>, flight: &Flight<D>) -> Vec<D> {
         let mut vals: Vec<D> = Vec::with_capacity(self.table.props.len());
         for p in &self.table.props {
             vals.push(match &p.source {
@@ -197,7 +205,12 @@ impl JsbsimModel {
     /// the thrust's force and moment, from the property values `vals` of
     /// [`JsbsimModel::properties`] at the air data `air`.
     pub fn split_actions<D: Scalar>(&self, air: &AirData<D>, vals: &[D]) -> [Actions<D>; 2] {
-        let flight = Flight::new(air, self.metrics, self.arp_from_cg.z);
+        self.split(&self.flight(air), vals)
+    }
+
+    /// [`JsbsimModel::split_actions`] with the air data already in JSBSim's
+    /// units.
+    fn split<D: Scalar>(&self, flight: &Flight<D>, vals: &[D]) -> [Actions<D>; 2] {
         let rot = |f: [D; 3]| -> Vector3<D> {
             let (ca, sa, cb, sb) = (
                 flight.cos_alpha,
@@ -264,8 +277,9 @@ pub fn wind_to_body<D: Scalar>(ca: D, sa: D, cb: D, sb: D, v: [D; 3]) -> Vector3
 
 impl AeroModel for JsbsimModel {
     fn actions<D: Scalar>(&self, air: &AirData<D>) -> Actions<D> {
-        let vals = self.properties(air);
-        let [a, t] = self.split_actions(air, &vals);
+        let flight = self.flight(air);
+        let vals = self.values(air, &flight);
+        let [a, t] = self.split(&flight, &vals);
         Actions {
             force: a.force + t.force,
             moment: a.moment + t.moment,

@@ -21,32 +21,21 @@ use super::mass::{mass_balance, metrics, structural_to_body};
 use super::propulsion::{find_include, folder, list, position_from_cg, propulsion, Propulsion};
 use super::xml::{elements, Ctx, Source};
 use crate::aero::buildup::{ControlLimits, NonlinearAircraft};
+use crate::aero::flight_model::JSBSIM_INPUTS;
 use crate::aero::jsbsim::catalogue::Builtin;
-use crate::aero::jsbsim::expr::{Compare, Expr, PropId, Unary};
+use crate::aero::jsbsim::expr::{Expr, PropId, Unary};
 use crate::aero::jsbsim::{
     ForceAxes, JsbsimModel, MomentAxes, Property, PropertyTable, Source as PropSource, Thruster,
     FT, LBF, SLUG,
 };
 use crate::aero::stability_derivatives::Geometry;
 use crate::error::{Error, Result};
+use crate::model::gravity::STANDARD_GRAVITY;
 use crate::model::rigid_body::MassProperties;
+use crate::model::symbolic::Cmp;
 use roxmltree::Node;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
-
-/// The gravity the imported aircraft is given: the standard gravity
-/// (m/s^2; JSBSim's own gravity model varies with latitude and altitude,
-/// the chapter's `g` is one constant).
-pub use crate::model::gravity::STANDARD_GRAVITY;
-
-/// The model's four inputs `(dT, de, da, dr)`, in that order: the thrust
-/// of each engine (N, along its thruster's axis: the engines are not
-/// modelled yet, so thrust is an input) and JSBSim's three pilot
-/// commands.
-pub const CONTROL_NAMES: [&str; 4] = crate::aero::flight_model::JSBSIM_INPUTS;
-
-/// The units of [`CONTROL_NAMES`], for outputs.
-pub const CONTROL_UNITS: [&str; 4] = crate::aero::flight_model::JSBSIM_INPUT_UNITS;
 
 /// How a JSBSim aircraft is loaded.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -189,7 +178,7 @@ fn read_aero(ctx: &Ctx, node: Node, g: &mut Gathered) -> Result<()> {
                     let a = Expr::Prop(alpha);
                     let warn = Expr::IfThen(
                         Box::new(Expr::Compare(
-                            Compare::Gt,
+                            Cmp::Gt,
                             Box::new(a.clone()),
                             Box::new(Expr::Const(0.85 * hi)),
                         )),
@@ -218,7 +207,7 @@ fn read_aero(ctx: &Ctx, node: Node, g: &mut Gathered) -> Result<()> {
                     let a = Expr::Prop(alpha);
                     g.defs.push(Def {
                         name: "aero/stall-hyst-norm".into(),
-                        expr: Expr::Compare(Compare::Gt, Box::new(a), Box::new(Expr::Const(hi))),
+                        expr: Expr::Compare(Cmp::Gt, Box::new(a), Box::new(Expr::Const(hi))),
                         place: place_of(ctx, c),
                         unsupported: None,
                     });
@@ -441,7 +430,7 @@ fn surface_aliases(name: &str) -> Vec<Alias> {
 /// The index of a control command, if `name` is one.
 fn control_index(name: &str) -> Option<usize> {
     let base = name.split('[').next().unwrap_or(name);
-    CONTROL_NAMES
+    JSBSIM_INPUTS
         .iter()
         .position(|c| *c == base)
         .filter(|i| *i == 0 || base == name)
@@ -612,7 +601,7 @@ pub(super) fn build(path: &Path, opts: &Options) -> Result<NonlinearAircraft<Jsb
         name: "aero/cl-squared".into(),
         expr: Expr::IfThen(
             Box::new(Expr::Compare(
-                Compare::Gt,
+                Cmp::Gt,
                 Box::new(Expr::Prop(qbar)),
                 Box::new(Expr::Const(1.0)),
             )),
@@ -624,7 +613,7 @@ pub(super) fn build(path: &Path, opts: &Options) -> Result<NonlinearAircraft<Jsb
     });
 
     // thrusters: every engine's thrust is an input, dT newtons each
-    let dt = g.names.intern(CONTROL_NAMES[0], || place0.clone());
+    let dt = g.names.intern(JSBSIM_INPUTS[0], || place0.clone());
     let mut thrusters = Vec::new();
     for (i, e) in prop.engines.iter().enumerate() {
         let thrust = Expr::Product(vec![Expr::Prop(dt), Expr::Const(1.0 / LBF)]);
@@ -689,7 +678,6 @@ pub(super) fn build(path: &Path, opts: &Options) -> Result<NonlinearAircraft<Jsb
                 t
             })
             .collect(),
-        aero_reads: resolved.reads,
         notes: g.notes,
         start_thrust: if prop.engines.is_empty() {
             0.0
@@ -752,17 +740,18 @@ pub(super) fn build(path: &Path, opts: &Options) -> Result<NonlinearAircraft<Jsb
             lower: [0.0, -1.0, -1.0, -1.0],
             upper: [f64::INFINITY, 1.0, 1.0, 1.0],
         },
+        // the standard gravity: JSBSim's own varies with latitude and
+        // altitude, the chapter's `g` is one constant
         g: STANDARD_GRAVITY,
     })
 }
 
 /// The resolved properties: the compact table, the program in dependency
-/// order, the map from the interned ids, and the properties read.
+/// order, and the map from the interned ids.
 struct Resolved {
     table: PropertyTable,
     program: Vec<(PropId, Expr)>,
     map: HashMap<PropId, PropId>,
-    reads: Vec<PropId>,
 }
 
 /// The source of each property reached from `roots`, and the program in
@@ -850,7 +839,7 @@ fn resolve(g: &mut Gathered, opts: &Options, roots: &[&Expr]) -> Result<Resolved
         Visiting,
         Done,
     }
-    let mut marks: Vec<Mark> = Vec::new();
+    let mut marks: HashMap<PropId, Mark> = HashMap::new();
     let mut sources: HashMap<PropId, PropSource> = HashMap::new();
     let mut exprs: HashMap<PropId, Expr> = HashMap::new();
     let mut order: Vec<PropId> = Vec::new();
@@ -861,15 +850,12 @@ fn resolve(g: &mut Gathered, opts: &Options, roots: &[&Expr]) -> Result<Resolved
     // iterative DFS: (id, children pending)
     let mut stack: Vec<(PropId, Vec<PropId>)> = Vec::new();
     for &start in &reads {
-        if marks.len() < g.names.len() {
-            marks.resize(g.names.len(), Mark::New);
-        }
-        if marks[start.index()] != Mark::New {
+        if marks.contains_key(&start) {
             continue;
         }
         let push = |g: &mut Gathered,
                     id: PropId,
-                    marks: &mut Vec<Mark>,
+                    marks: &mut HashMap<PropId, Mark>,
                     sources: &mut HashMap<PropId, PropSource>,
                     exprs: &mut HashMap<PropId, Expr>,
                     stack: &mut Vec<(PropId, Vec<PropId>)>|
@@ -877,10 +863,7 @@ fn resolve(g: &mut Gathered, opts: &Options, roots: &[&Expr]) -> Result<Resolved
             match source_of(g, id)? {
                 Src::Fixed(s) => {
                     sources.insert(id, s);
-                    if marks.len() < g.names.len() {
-                        marks.resize(g.names.len(), Mark::New);
-                    }
-                    marks[id.index()] = Mark::Done;
+                    marks.insert(id, Mark::Done);
                 }
                 Src::Def(e, unsupported, place) => {
                     if let Some(why) = unsupported {
@@ -893,10 +876,7 @@ fn resolve(g: &mut Gathered, opts: &Options, roots: &[&Expr]) -> Result<Resolved
                     e.reads(&mut kids);
                     kids.reverse();
                     exprs.insert(id, e);
-                    if marks.len() < g.names.len() {
-                        marks.resize(g.names.len(), Mark::New);
-                    }
-                    marks[id.index()] = Mark::Visiting;
+                    marks.insert(id, Mark::Visiting);
                     stack.push((id, kids));
                 }
             }
@@ -907,25 +887,21 @@ fn resolve(g: &mut Gathered, opts: &Options, roots: &[&Expr]) -> Result<Resolved
             let id = *id;
             match kids.pop() {
                 None => {
-                    marks[id.index()] = Mark::Done;
+                    marks.insert(id, Mark::Done);
                     order.push(id);
                     stack.pop();
                 }
-                Some(k) => {
-                    if marks.len() < g.names.len() {
-                        marks.resize(g.names.len(), Mark::New);
-                    }
-                    match marks[k.index()] {
-                        Mark::Done => {}
-                        Mark::Visiting => {
-                            let pos = stack.iter().position(|(s, _)| *s == k).unwrap_or(0);
-                            let cycle: Vec<&str> = stack[pos..]
-                                .iter()
-                                .map(|(s, _)| g.names.names[s.index()].as_str())
-                                .chain(std::iter::once(g.names.names[k.index()].as_str()))
-                                .collect();
-                            let p = &g.names.places[k.index()];
-                            return Err(Error::File {
+                Some(k) => match marks.get(&k).copied().unwrap_or(Mark::New) {
+                    Mark::Done => {}
+                    Mark::Visiting => {
+                        let pos = stack.iter().position(|(s, _)| *s == k).unwrap_or(0);
+                        let cycle: Vec<&str> = stack[pos..]
+                            .iter()
+                            .map(|(s, _)| g.names.names[s.index()].as_str())
+                            .chain(std::iter::once(g.names.names[k.index()].as_str()))
+                            .collect();
+                        let p = &g.names.places[k.index()];
+                        return Err(Error::File {
                                 path: p.file.clone(),
                                 reason: format!(
                                     "line {}: <{}>: the properties depend on each other in a loop ({}), which has no steady state as a map; hold one with --set",
@@ -934,52 +910,35 @@ fn resolve(g: &mut Gathered, opts: &Options, roots: &[&Expr]) -> Result<Resolved
                                     cycle.join(" -> ")
                                 ),
                             });
-                        }
-                        Mark::New => {
-                            push(g, k, &mut marks, &mut sources, &mut exprs, &mut stack)?;
-                        }
                     }
-                }
+                    Mark::New => {
+                        push(g, k, &mut marks, &mut sources, &mut exprs, &mut stack)?;
+                    }
+                },
             }
         }
     }
-    // compact ids: every property reached, in first-reached order
-    let mut map: HashMap<PropId, PropId> = HashMap::new();
-    let mut props = Vec::new();
-    let mut reached: Vec<PropId> = Vec::new();
-    let mut add = |id: PropId, reached: &mut Vec<PropId>| {
-        if let std::collections::hash_map::Entry::Vacant(e) = map.entry(id) {
-            e.insert(PropId(reached.len() as u32));
-            reached.push(id);
-        }
-    };
-    for id in sources
-        .keys()
-        .chain(order.iter())
-        .copied()
-        .collect::<Vec<_>>()
-    {
-        add(id, &mut reached);
-    }
+    // compact ids: every property reached, in the order first named
+    let mut reached: Vec<PropId> = sources.keys().chain(order.iter()).copied().collect();
     reached.sort_by_key(|id| id.0);
-    map.clear();
-    for (i, id) in reached.iter().enumerate() {
-        map.insert(*id, PropId(i as u32));
-    }
-    let mut derived_index: HashMap<PropId, usize> = HashMap::new();
-    for (k, id) in order.iter().enumerate() {
-        derived_index.insert(*id, k);
-    }
-    for id in &reached {
-        let source = match sources.get(id) {
-            Some(s) => s.clone(),
-            None => PropSource::Derived(derived_index[id]),
-        };
-        props.push(Property {
+    reached.dedup();
+    let map: HashMap<PropId, PropId> = reached
+        .iter()
+        .enumerate()
+        .map(|(i, id)| (*id, PropId(i as u32)))
+        .collect();
+    let derived_index: HashMap<PropId, usize> =
+        order.iter().enumerate().map(|(k, id)| (*id, k)).collect();
+    let props = reached
+        .iter()
+        .map(|id| Property {
             name: g.names.names[id.index()].clone(),
-            source,
-        });
-    }
+            source: sources
+                .get(id)
+                .cloned()
+                .unwrap_or_else(|| PropSource::Derived(derived_index[id])),
+        })
+        .collect();
     let program = order
         .iter()
         .map(|id| {
@@ -988,12 +947,9 @@ fn resolve(g: &mut Gathered, opts: &Options, roots: &[&Expr]) -> Result<Resolved
             (map[id], e)
         })
         .collect();
-    let mut reads: Vec<PropId> = reached.iter().map(|id| map[id]).collect();
-    reads.sort_by_key(|id| id.0);
     Ok(Resolved {
         table: PropertyTable { props },
         program,
         map,
-        reads,
     })
 }

@@ -25,8 +25,9 @@
 
 use super::function::{canonical, function_body, parameter, place_of, table, Names, Place};
 use super::xml::{elements, Ctx};
-use crate::aero::jsbsim::expr::{Compare, Expr};
+use crate::aero::jsbsim::expr::Expr;
 use crate::error::Error;
+use crate::model::symbolic::Cmp;
 use roxmltree::Node;
 
 /// A definition of a property: the expression that gives it, where it is
@@ -191,12 +192,12 @@ fn component(ctx: &Ctx, node: Node, names: &mut Names, out: &mut Section) -> Res
         }
         "pure_gain" => {
             let i = one_input(ctx, node, names)?;
-            let g = param_child(ctx, node, "gain", Some(1.0), names)?.expect("default");
+            let g = g_or_one(ctx, node, names)?;
             times(g, i)
         }
         "scheduled_gain" => {
             let i = one_input(ctx, node, names)?;
-            let g = param_child(ctx, node, "gain", Some(1.0), names)?.expect("default");
+            let g = g_or_one(ctx, node, names)?;
             let t = table(ctx, ctx.need(node, "table")?, names)?;
             times(g, times(Expr::Table(Box::new(t)), i))
         }
@@ -212,10 +213,10 @@ fn component(ctx: &Ctx, node: Node, names: &mut Names, out: &mut Section) -> Res
             let lower = Expr::Sum(vec![i.clone(), half.clone()]);
             let upper = Expr::Difference(vec![i.clone(), half.clone()]);
             let inner = Expr::IfThen(
-                bx(Expr::Compare(Compare::Lt, bx(i.clone()), bx(neg_half))),
+                bx(Expr::Compare(Cmp::Lt, bx(i.clone()), bx(neg_half))),
                 bx(lower),
                 bx(Expr::IfThen(
-                    bx(Expr::Compare(Compare::Gt, bx(i), bx(half))),
+                    bx(Expr::Compare(Cmp::Gt, bx(i), bx(half))),
                     bx(upper),
                     bx(Expr::Const(0.0)),
                 )),
@@ -316,7 +317,7 @@ fn component(ctx: &Ctx, node: Node, names: &mut Names, out: &mut Section) -> Res
 /// zero-centered by default (each sign by its own half), times `gain`.
 fn aerosurface_scale(ctx: &Ctx, node: Node, names: &mut Names) -> Result<Expr, Error> {
     let i = one_input(ctx, node, names)?;
-    let g = param_child(ctx, node, "gain", Some(1.0), names)?.expect("default");
+    let g = g_or_one(ctx, node, names)?;
     let (mut in_min, mut in_max) = (-1.0, 1.0);
     if let Some(d) = ctx.child(node, "domain") {
         in_min = number_child(ctx, d, "min")?;
@@ -334,18 +335,10 @@ fn aerosurface_scale(ctx: &Ctx, node: Node, names: &mut Names) -> Result<Expr, E
     };
     let mapped = if zero_centered {
         Expr::IfThen(
-            bx(Expr::Compare(
-                Compare::Eq,
-                bx(i.clone()),
-                bx(Expr::Const(0.0)),
-            )),
+            bx(Expr::Compare(Cmp::Eq, bx(i.clone()), bx(Expr::Const(0.0)))),
             bx(Expr::Const(0.0)),
             bx(Expr::IfThen(
-                bx(Expr::Compare(
-                    Compare::Gt,
-                    bx(i.clone()),
-                    bx(Expr::Const(0.0)),
-                )),
+                bx(Expr::Compare(Cmp::Gt, bx(i.clone()), bx(Expr::Const(0.0)))),
                 bx(times(
                     Expr::Quotient(bx(i.clone()), bx(Expr::Const(in_max))),
                     Expr::Const(out_max),
@@ -447,12 +440,12 @@ pub fn condition(ctx: &Ctx, node: Node, names: &mut Names) -> Result<Expr, Error
             ));
         }
         let op = match toks[1] {
-            "EQ" | "eq" | "==" => Compare::Eq,
-            "NE" | "ne" | "!=" => Compare::Ne,
-            "GT" | "gt" | ">" => Compare::Gt,
-            "GE" | "ge" | ">=" => Compare::Ge,
-            "LT" | "lt" | "<" => Compare::Lt,
-            "LE" | "le" | "<=" => Compare::Le,
+            "EQ" | "eq" | "==" => Cmp::Eq,
+            "NE" | "ne" | "!=" => Cmp::Ne,
+            "GT" | "gt" | ">" => Cmp::Gt,
+            "GE" | "ge" | ">=" => Cmp::Ge,
+            "LT" | "lt" | "<" => Cmp::Lt,
+            "LE" | "le" | "<=" => Cmp::Le,
             o => {
                 return Err(ctx.err(
                     node,

@@ -3,9 +3,10 @@
 //! [`Names`].
 
 use super::xml::{elements, parse_number, Ctx};
-use crate::aero::jsbsim::expr::{Compare, Expr, PropId, Unary};
+use crate::aero::jsbsim::expr::{Expr, PropId, Unary};
 use crate::aero::jsbsim::table::{Axis, Table};
 use crate::error::Error;
+use crate::model::symbolic::Cmp;
 use roxmltree::Node;
 use std::collections::HashMap;
 
@@ -55,11 +56,6 @@ impl Names {
     /// The id of `name`, if it has been named.
     pub fn get(&self, name: &str) -> Option<PropId> {
         self.map.get(&canonical(name)).copied()
-    }
-
-    /// The number of names.
-    pub fn len(&self) -> usize {
-        self.names.len()
     }
 }
 
@@ -147,7 +143,7 @@ pub fn expression(ctx: &Ctx, node: Node, names: &mut Names) -> Result<Expr, Erro
         let a = args(names, Some(1))?.into_iter().next().expect("1");
         Ok(Expr::Unary(op, bx(a)))
     };
-    let cmp = |names: &mut Names, op: Compare| -> Result<Expr, Error> {
+    let cmp = |names: &mut Names, op: Cmp| -> Result<Expr, Error> {
         let (a, b) = two(names)?;
         Ok(Expr::Compare(op, a, b))
     };
@@ -195,12 +191,12 @@ pub fn expression(ctx: &Ctx, node: Node, names: &mut Names) -> Result<Expr, Erro
         "min" => Expr::Min(args(names, None)?),
         "max" => Expr::Max(args(names, None)?),
         "avg" => Expr::Avg(args(names, None)?),
-        "lt" => cmp(names, Compare::Lt)?,
-        "le" => cmp(names, Compare::Le)?,
-        "gt" => cmp(names, Compare::Gt)?,
-        "ge" => cmp(names, Compare::Ge)?,
-        "eq" => cmp(names, Compare::Eq)?,
-        "nq" => cmp(names, Compare::Ne)?,
+        "lt" => cmp(names, Cmp::Lt)?,
+        "le" => cmp(names, Cmp::Le)?,
+        "gt" => cmp(names, Cmp::Gt)?,
+        "ge" => cmp(names, Cmp::Ge)?,
+        "eq" => cmp(names, Cmp::Eq)?,
+        "nq" => cmp(names, Cmp::Ne)?,
         "and" => Expr::And(args(names, None)?),
         "or" => Expr::Or(args(names, None)?),
         "ifthen" => {

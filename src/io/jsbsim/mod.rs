@@ -22,7 +22,7 @@ mod mass;
 mod propulsion;
 mod xml;
 
-pub use build::{Options, CONTROL_NAMES, CONTROL_UNITS, STANDARD_GRAVITY};
+pub use build::Options;
 pub use function::canonical;
 
 use crate::aero::buildup::NonlinearAircraft;
