@@ -22,6 +22,7 @@
 use super::{FT, SLUG_FT3};
 use crate::model::aerodynamics::AirData;
 use crate::model::scalar::{atan2, lift, Scalar};
+use crate::model::symbolic::Cmp;
 
 /// The lowest airspeed (m/s) at which a JSBSim aircraft is evaluated: its
 /// air data divide by the airspeed.
@@ -137,6 +138,118 @@ builtins! {
     /// viscosity by Sutherland's law at the temperature of the speed of
     /// sound (FGAtmosphere's constants).
     Reynolds => "aero/Re",
+    /// Calibrated airspeed (kt): FGAuxiliary's `VcalibratedFromMach`, the
+    /// pitot's impact pressure (isentropic below Mach 1, Rayleigh's normal
+    /// shock above) read at the standard day's sea level.
+    VcKts => "velocities/vc-kts",
+    /// True airspeed (kt).
+    VtrueKts => "velocities/vtrue-kts",
+    /// Body velocity, x (ft/s): that relative to the air (no wind).
+    U => "velocities/u-fps",
+    /// Body velocity, y (ft/s): that relative to the air (no wind).
+    V => "velocities/v-fps",
+    /// Body velocity, z (ft/s): that relative to the air (no wind).
+    W => "velocities/w-fps",
+    /// Static pressure (lbf/ft^2): `rho a^2 / 1.4`, the pressure of
+    /// FGAtmosphere's gas law at the density and speed of sound.
+    Pressure => "atmosphere/P-psf",
+    /// Temperature (R): `a^2 / (1.4 Reng0)`.
+    Temperature => "atmosphere/T-R",
+    /// Pressure over the standard day's sea-level pressure (1).
+    Delta => "atmosphere/delta",
+    /// Temperature over the standard day's sea-level temperature (1).
+    Theta => "atmosphere/theta",
+    /// Density over the standard day's sea-level density (1).
+    Sigma => "atmosphere/sigma",
+    /// Speed of sound over the standard day's sea-level value (1).
+    SoundRatio => "atmosphere/a-ratio",
+    /// The standard day's sea-level density (slug/ft^3).
+    RhoSl => "atmosphere/rho-sl-slugs_ft3",
+    /// The standard day's sea-level temperature (R).
+    TemperatureSl => "atmosphere/T-sl-R",
+    /// The standard day's sea-level speed of sound (ft/s).
+    SoundSpeedSl => "atmosphere/a-sl-fps",
+    /// Velocity north (ft/s), at zero attitude (see [`Builtin::at_zero_attitude`]).
+    VNorth => "velocities/v-north-fps",
+    /// Velocity east (ft/s), at zero attitude.
+    VEast => "velocities/v-east-fps",
+    /// Velocity down (ft/s), at zero attitude.
+    VDown => "velocities/v-down-fps",
+    /// Rate of climb (ft/s), at zero attitude.
+    HDot => "velocities/h-dot-fps",
+    /// Ground speed (ft/s), at zero attitude (no wind).
+    Vg => "velocities/vg-fps",
+}
+
+impl Builtin {
+    /// Whether the property depends on the attitude, which the air data do
+    /// not hold: it is computed at zero attitude (wings level, zero pitch,
+    /// heading north), where the local axes are the body axes.
+    pub fn at_zero_attitude(self) -> bool {
+        matches!(
+            self,
+            Builtin::VNorth | Builtin::VEast | Builtin::VDown | Builtin::HDot | Builtin::Vg
+        )
+    }
+}
+
+/// FGAtmosphere's ratio of specific heats.
+const SH_RATIO: f64 = 1.4;
+/// FGAtmosphere's standard-day sea-level pressure (lbf/ft^2).
+const SL_PRESSURE: f64 = 2116.228;
+/// FGAtmosphere's standard-day sea-level temperature (R).
+const SL_TEMPERATURE: f64 = 518.67;
+/// JSBSim's feet-per-second-to-knots factor (FGJSBBase).
+const FPS_TO_KTS: f64 = 1.0 / (1852.0 / (3600.0 * FT));
+
+/// The standard day's sea-level density (slug/ft^3), as FGAtmosphere
+/// computes it.
+fn rho_sl() -> f64 {
+    SL_PRESSURE / (reng0() * SL_TEMPERATURE)
+}
+
+/// The standard day's sea-level speed of sound (ft/s).
+fn sound_sl() -> f64 {
+    (SH_RATIO * reng0() * SL_TEMPERATURE).sqrt()
+}
+
+/// FGAuxiliary's `PitotTotalPressure(mach, p)`: isentropic below Mach 1,
+/// behind a normal shock (Rayleigh's pitot formula) above.
+fn pitot_total_pressure<D: Scalar>(mach: D, p: D) -> D {
+    let (a, b) = ((SH_RATIO - 1.0) / 2.0, SH_RATIO / (SH_RATIO - 1.0));
+    let (c, d) = (2.0 * b, 1.0 / (SH_RATIO - 1.0));
+    let coeff = (0.5 * (SH_RATIO + 1.0)).powf(b) * ((SH_RATIO + 1.0) / (SH_RATIO - 1.0)).powf(d);
+    D::select(
+        mach,
+        Cmp::Lt,
+        1.0,
+        || p * (mach * mach * a + 1.0).powf(b),
+        || p * coeff * mach.powf(c) / (mach * mach * c - 1.0).powf(d),
+    )
+}
+
+/// FGAuxiliary's `MachFromImpactPressure(qc, p)`: the isentropic Mach
+/// number, refined by ten steps of the normal-shock relation above 1.
+fn mach_from_impact_pressure<D: Scalar>(qc: D, p: f64) -> D {
+    let (a, b) = (2.0 / (SH_RATIO - 1.0), (SH_RATIO - 1.0) / SH_RATIO);
+    let (c, d) = (2.0 / b, 0.5 * a);
+    let coeff = (0.5 * (SH_RATIO + 1.0)).powf(-0.25 * c)
+        * (0.5 * (SH_RATIO + 1.0) / SH_RATIO).powf(-0.5 * d);
+    let big_a = qc * (1.0 / p) + 1.0;
+    let m0 = ((big_a.powf(b) - 1.0) * a).sqrt();
+    D::select(
+        m0,
+        Cmp::Gt,
+        1.0,
+        || {
+            let mut m = m0;
+            for _ in 0..10 {
+                m = (big_a * (-(m * m * c).recip() + 1.0).powf(d)).sqrt() * coeff;
+            }
+            m
+        },
+        || m0,
+    )
 }
 
 /// JSBSim's kilograms-to-slugs factor (FGJSBBase).
@@ -260,15 +373,36 @@ impl<D: Scalar> Flight<D> {
             Builtin::HSl | Builtin::HAgl => self.h,
             Builtin::HSlMeters => self.h * FT,
             Builtin::VeKts => {
-                let rho_sl = 2116.228 / (reng0() * 518.67);
-                let fps_to_kts = 1.0 / (1852.0 / (3600.0 * FT));
-                (self.rho * self.vt * self.vt * 0.5 * (2.0 / rho_sl)).sqrt() * fps_to_kts
+                (self.rho * self.vt * self.vt * 0.5 * (2.0 / rho_sl())).sqrt() * FPS_TO_KTS
             }
             Builtin::Reynolds => {
-                let t = self.sound * self.sound * (1.0 / (1.4 * reng0()));
+                let t = self.value(Builtin::Temperature);
                 let mu = t.powf(1.5) * 2.269690e-08 / (t + 198.72);
                 self.vt * self.metrics[2] * self.rho / mu
             }
+            Builtin::VcKts => {
+                let p = self.value(Builtin::Pressure);
+                let qc = pitot_total_pressure(self.vt / self.sound, p) - p;
+                mach_from_impact_pressure(qc, SL_PRESSURE) * (sound_sl() * FPS_TO_KTS)
+            }
+            Builtin::VtrueKts => self.vt * FPS_TO_KTS,
+            Builtin::U => u,
+            Builtin::V => v,
+            Builtin::W => w,
+            Builtin::Pressure => self.rho * self.sound * self.sound * (1.0 / SH_RATIO),
+            Builtin::Temperature => self.sound * self.sound * (1.0 / (SH_RATIO * reng0())),
+            Builtin::Delta => self.value(Builtin::Pressure) * (1.0 / SL_PRESSURE),
+            Builtin::Theta => self.value(Builtin::Temperature) * (1.0 / SL_TEMPERATURE),
+            Builtin::Sigma => self.rho * (1.0 / rho_sl()),
+            Builtin::SoundRatio => self.sound * (1.0 / sound_sl()),
+            Builtin::RhoSl => lift(rho_sl()),
+            Builtin::TemperatureSl => lift(SL_TEMPERATURE),
+            Builtin::SoundSpeedSl => lift(sound_sl()),
+            Builtin::VNorth => u,
+            Builtin::VEast => v,
+            Builtin::VDown => w,
+            Builtin::HDot => -w,
+            Builtin::Vg => (u * u + v * v).sqrt(),
         }
     }
 }

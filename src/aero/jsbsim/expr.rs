@@ -64,6 +64,8 @@ pub enum Unary {
     Floor,
     /// `ceil` (derivative zero).
     Ceil,
+    /// `integer`: the integer part, towards zero (derivative zero).
+    Integer,
 }
 
 /// An expression over the properties of a JSBSim model (JSBSim's units:
@@ -356,5 +358,6 @@ fn unary<D: Scalar>(op: Unary, x: D) -> D {
         Unary::Sign => D::select(x, Cmp::Lt, 0.0, || lift(-1.0), || lift(1.0)),
         Unary::Floor => lift(x.re().floor()),
         Unary::Ceil => lift(x.re().ceil()),
+        Unary::Integer => lift(x.re().trunc()),
     }
 }

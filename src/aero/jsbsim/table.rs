@@ -1,5 +1,5 @@
-//! JSBSim's interpolation tables (FGTable) of one, two and three
-//! dimensions, generic over the scalar.
+//! JSBSim's interpolation tables (FGTable) of one dimension or more
+//! (nested sub-tables from three), generic over the scalar.
 //!
 //! Linear interpolation between breakpoints in each dimension, and at and
 //! beyond the ends the end value (each argument is clamped to its
@@ -13,25 +13,70 @@ use super::expr::{Expr, PropId};
 use crate::model::scalar::{lift, Scalar};
 use crate::model::symbolic::Cmp;
 
-/// One lookup argument of a table (`<independentVar>`) and its breakpoints.
+/// The data of a table: a leaf of one or two dimensions, or, for three
+/// dimensions and more, one sub-table per breakpoint of the last axis
+/// (JSBSim's nested `<tableData breakPoint="...">`, each with breakpoints
+/// of its own).
 #[derive(Debug, Clone, PartialEq)]
-pub struct Axis {
-    /// The argument (a property, possibly negated).
-    pub arg: Expr,
-    /// The breakpoints, strictly increasing, at least one.
-    pub breakpoints: Vec<f64>,
+pub enum Grid {
+    /// A 1-D (`cols` empty) or 2-D table: values row by row, `data[r *
+    /// cols.len().max(1) + c]`.
+    Leaf {
+        /// Row breakpoints, strictly increasing, at least one.
+        rows: Vec<f64>,
+        /// Column breakpoints (empty for 1-D), strictly increasing.
+        cols: Vec<f64>,
+        /// The values.
+        data: Vec<f64>,
+    },
+    /// One sub-table (of one dimension less) per breakpoint of this
+    /// table's last axis.
+    Nested {
+        /// The breakpoints of the last axis, strictly increasing.
+        breakpoints: Vec<f64>,
+        /// The sub-tables, one per breakpoint.
+        subs: Vec<Grid>,
+    },
 }
 
-/// An interpolation table: 1-D (`row`), 2-D (`row`, `column`) or 3-D (`row`,
-/// `column`, `table`), with its data in row-major order `data[(t * rows +
-/// r) * cols + c]`.
+impl Grid {
+    /// The number of dimensions.
+    pub fn dims(&self) -> usize {
+        match self {
+            Grid::Leaf { cols, .. } => 1 + usize::from(!cols.is_empty()),
+            Grid::Nested { subs, .. } => 1 + subs[0].dims(),
+        }
+    }
+
+    /// The value at the arguments `args` (row, column, table, axis 4, ...).
+    fn eval<D: Scalar>(&self, args: &[D]) -> D {
+        match self {
+            Grid::Leaf { rows, cols, data } => {
+                if cols.is_empty() {
+                    return interp(args[0], rows, |r| lift::<D>(data[r]));
+                }
+                let n = cols.len();
+                interp(args[0], rows, |r| {
+                    interp(args[1], cols, |c| lift::<D>(data[r * n + c]))
+                })
+            }
+            Grid::Nested { breakpoints, subs } => {
+                let d = self.dims();
+                interp(args[d - 1], breakpoints, |k| subs[k].eval(args))
+            }
+        }
+    }
+}
+
+/// An interpolation table (FGTable) of one dimension or more: its
+/// arguments in JSBSim's axis order (`row`, `column`, `table`, `axis4`,
+/// ...) and its data.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Table {
-    /// The axes in JSBSim's order `row`, `column`, `table` (one to three).
-    pub axes: Vec<Axis>,
-    /// The values, `data[(t * rows + r) * cols + c]` (`cols = 1` for a 1-D
-    /// table, one block for a 1-D or 2-D table).
-    pub data: Vec<f64>,
+    /// The arguments (properties, possibly negated), one per dimension.
+    pub args: Vec<Expr>,
+    /// The breakpoints and values.
+    pub grid: Grid,
 }
 
 /// `x` clamped to `[bp[0], bp[n-1]]`.
@@ -63,49 +108,26 @@ fn interp<D: Scalar>(x: D, bp: &[f64], mut f: impl FnMut(usize) -> D) -> D {
 }
 
 impl Table {
-    /// Number of rows (breakpoints of the first axis).
-    fn rows(&self) -> usize {
-        self.axes[0].breakpoints.len()
-    }
-
-    /// Number of columns (1 for a 1-D table).
-    fn cols(&self) -> usize {
-        self.axes.get(1).map_or(1, |a| a.breakpoints.len())
-    }
-
     /// The value of the table at the arguments' values.
     pub fn eval<D: Scalar>(&self, vals: &[D]) -> D {
-        let (rows, cols) = (self.rows(), self.cols());
-        let row = self.axes[0].arg.eval::<D>(vals);
-        let col = self.axes.get(1).map(|a| a.arg.eval::<D>(vals));
-        let tab = self.axes.get(2).map(|a| a.arg.eval::<D>(vals));
-        let block = |t: usize| {
-            let base = t * rows * cols;
-            let at_row = |r: usize| match (col, self.axes.get(1)) {
-                (Some(c), Some(ax)) => interp(c, &ax.breakpoints, |k| {
-                    lift::<D>(self.data[base + r * cols + k])
-                }),
-                _ => lift::<D>(self.data[base + r]),
-            };
-            interp(row, &self.axes[0].breakpoints, at_row)
-        };
-        match (tab, self.axes.get(2)) {
-            (Some(t), Some(ax)) => interp(t, &ax.breakpoints, block),
-            _ => block(0),
+        let mut args = [lift::<D>(0.0); 8];
+        for (a, e) in args.iter_mut().zip(&self.args) {
+            *a = e.eval::<D>(vals);
         }
+        self.grid.eval(&args[..self.args.len()])
     }
 
     /// Every property the table's arguments read, appended to `out`.
     pub fn reads(&self, out: &mut Vec<PropId>) {
-        for a in &self.axes {
-            a.arg.reads(out);
+        for a in &self.args {
+            a.reads(out);
         }
     }
 
     /// The table with its arguments' properties renamed by `f`.
     pub fn map_props(&mut self, f: &impl Fn(PropId) -> PropId) {
-        for a in &mut self.axes {
-            a.arg.map_props(f);
+        for a in &mut self.args {
+            a.map_props(f);
         }
     }
 }

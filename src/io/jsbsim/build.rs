@@ -136,6 +136,7 @@ fn functions(ctx: &Ctx, node: Node, g: &mut Gathered) -> Result<()> {
                 expr,
                 place: place_of(ctx, f),
                 unsupported: None,
+                tied: false,
             });
         }
     }
@@ -196,6 +197,7 @@ fn read_aero(ctx: &Ctx, node: Node, g: &mut Gathered) -> Result<()> {
                         expr: warn,
                         place: place_of(ctx, c),
                         unsupported: None,
+                        tied: false,
                     });
                 }
             }
@@ -210,6 +212,7 @@ fn read_aero(ctx: &Ctx, node: Node, g: &mut Gathered) -> Result<()> {
                         expr: Expr::Compare(Cmp::Gt, Box::new(a), Box::new(Expr::Const(hi))),
                         place: place_of(ctx, c),
                         unsupported: None,
+                        tied: false,
                     });
                     g.notes.push(format!(
                         "aero/stall-hyst-norm is 1 above alpha = {hi} rad and 0 below, as from rest (JSBSim's hysteresis is a state; hold it with --set aero/stall-hyst-norm=...)"
@@ -287,6 +290,7 @@ fn read_aero(ctx: &Ctx, node: Node, g: &mut Gathered) -> Result<()> {
                                 expr,
                                 place,
                                 unsupported: None,
+                                tied: false,
                             });
                             Expr::Prop(id)
                         }
@@ -382,8 +386,16 @@ fn held_at_zero(name: &str) -> Option<&'static str> {
     {
         return Some("the engines are not modelled (their value with the engines off)");
     }
-    if name.starts_with("attitude/") {
+    if name.starts_with("attitude/") || name.starts_with("flight-path/") {
         return Some("the air data hold no attitude (wings level, zero pitch)");
+    }
+    if name.starts_with("simulation/") {
+        return Some("the model is evaluated at a steady state, at time 0");
+    }
+    if name == "gear/wow" || name.starts_with("gear/unit") && name.ends_with("/WOW") {
+        return Some(
+            "the aircraft is airborne (no weight on the wheels; ground reactions are not modelled)",
+        );
     }
     None
 }
@@ -565,6 +577,7 @@ pub(super) fn build(path: &Path, opts: &Options) -> Result<NonlinearAircraft<Jsb
         expr: Expr::Sum(vec![Expr::Prop(alpha), Expr::Const(iw)]),
         place: place0.clone(),
         unsupported: None,
+        tied: false,
     });
     // aero/cl-squared at its steady state: the square of the lift
     // coefficient of this evaluation, where qbar > 1 psf (else JSBSim
@@ -594,6 +607,17 @@ pub(super) fn build(path: &Path, opts: &Options) -> Result<NonlinearAircraft<Jsb
             ])
         }
     };
+    // forces/load-factor (FGAuxiliary::GetNlf): the lift of this
+    // evaluation over the weight, its steady state (JSBSim reads the
+    // previous step's lift)
+    let weight = g.names.intern("inertia/weight-lbs", || place0.clone());
+    g.defs.push(Def {
+        name: "forces/load-factor".into(),
+        expr: Expr::Quotient(Box::new(lift.clone()), Box::new(Expr::Prop(weight))),
+        place: place0.clone(),
+        unsupported: None,
+        tied: false,
+    });
     let qa = g.names.intern("aero/qbar-area", || place0.clone());
     let qbar = g.names.intern("aero/qbar-psf", || place0.clone());
     let cl = Expr::Quotient(Box::new(lift), Box::new(Expr::Prop(qa)));
@@ -610,6 +634,7 @@ pub(super) fn build(path: &Path, opts: &Options) -> Result<NonlinearAircraft<Jsb
         ),
         place: place0.clone(),
         unsupported: None,
+        tied: false,
     });
 
     // thrusters: every engine's thrust is an input, dT newtons each
@@ -628,6 +653,7 @@ pub(super) fn build(path: &Path, opts: &Options) -> Result<NonlinearAircraft<Jsb
             expr: thrust,
             place: place0.clone(),
             unsupported: None,
+            tied: false,
         });
         thrusters.push(Thruster {
             name: format!("engine {i}: {} ({}), {}", e.file, e.kind, e.thruster),
@@ -769,9 +795,18 @@ fn resolve(g: &mut Gathered, opts: &Options, roots: &[&Expr]) -> Result<Resolved
     }
     let set: HashMap<String, f64> = opts.set.iter().map(|(n, v)| (canonical(n), *v)).collect();
     let held: HashMap<String, f64> = g.held.iter().cloned().collect();
-    // the last writer of each property
+    // the writer of each property: the first component tied to the name
+    // (FGFCSComponent::bind; a tied property ignores other writers), else
+    // the last writer
     let mut last: HashMap<String, usize> = HashMap::new();
+    let mut tied: std::collections::HashSet<&str> = Default::default();
     for (i, d) in g.defs.iter().enumerate() {
+        if tied.contains(d.name.as_str()) {
+            continue;
+        }
+        if d.tied {
+            tied.insert(&d.name);
+        }
         last.insert(d.name.clone(), i);
     }
     enum Src {
@@ -788,6 +823,11 @@ fn resolve(g: &mut Gathered, opts: &Options, roots: &[&Expr]) -> Result<Resolved
             return Ok(Src::Fixed(PropSource::Control(i)));
         }
         if let Some(b) = Builtin::from_name(&name) {
+            if b.at_zero_attitude() {
+                g.notes.push(format!(
+                    "{name} is computed at zero attitude (wings level, zero pitch, heading north): the air data hold no attitude"
+                ));
+            }
             return Ok(Src::Fixed(PropSource::Builtin(b)));
         }
         if let Some(i) = last.get(&name) {

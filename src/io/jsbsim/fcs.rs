@@ -43,6 +43,10 @@ pub struct Def {
     pub place: Place,
     /// For a component without a steady-state map: why.
     pub unsupported: Option<String>,
+    /// Whether this is a component's own `fcs/NAME` property, which JSBSim
+    /// ties to the component (FGFCSComponent::bind): the first tie of a
+    /// name wins over every other writer.
+    pub tied: bool,
 }
 
 /// A property declared with a value (`<property value="1">name</property>`)
@@ -294,19 +298,20 @@ fn component(ctx: &Ctx, node: Node, names: &mut Names, out: &mut Section) -> Res
         if t.is_empty() {
             return Err(ctx.err(o, "empty output property"));
         }
-        targets.push(t);
+        if !targets.contains(&t) {
+            targets.push(t);
+        }
     }
-    let own_id = names.intern(&own, || place.clone());
+    names.intern(&own, || place.clone());
+    // each output is the component's value itself (not its own property,
+    // which an earlier component of the same name may hold)
     for (k, t) in targets.into_iter().enumerate() {
         out.defs.push(Def {
             name: t,
-            expr: if k == 0 {
-                expr.clone()
-            } else {
-                Expr::Prop(own_id)
-            },
+            expr: expr.clone(),
             place: place.clone(),
             unsupported: unsupported.clone(),
+            tied: k == 0,
         });
     }
     Ok(())

@@ -4,7 +4,7 @@
 
 use super::xml::{elements, parse_number, Ctx};
 use crate::aero::jsbsim::expr::{Expr, PropId, Unary};
-use crate::aero::jsbsim::table::{Axis, Table};
+use crate::aero::jsbsim::table::{Grid, Table};
 use crate::error::Error;
 use crate::model::symbolic::Cmp;
 use roxmltree::Node;
@@ -188,6 +188,7 @@ pub fn expression(ctx: &Ctx, node: Node, names: &mut Names) -> Result<Expr, Erro
         "sign" => one(names, Unary::Sign)?,
         "floor" => one(names, Unary::Floor)?,
         "ceil" => one(names, Unary::Ceil)?,
+        "integer" => one(names, Unary::Integer)?,
         "min" => Expr::Min(args(names, None)?),
         "max" => Expr::Max(args(names, None)?),
         "avg" => Expr::Avg(args(names, None)?),
@@ -216,7 +217,7 @@ pub fn expression(ctx: &Ctx, node: Node, names: &mut Names) -> Result<Expr, Erro
         other => {
             return Err(ctx.err(
                 node,
-                format!("unsupported function element <{other}> (flightlin reads product, sum, difference, quotient, pow, abs, sin, cos, tan, asin, acos, atan, atan2, exp, ln, log2, log10, sqrt, mod, min, max, avg, lt, le, gt, ge, eq, nq, and, or, not, ifthen, switch, sign, floor, ceil, toradians, todegrees, property/p, value/v, table/t)"),
+                format!("unsupported function element <{other}> (flightlin reads product, sum, difference, quotient, pow, abs, sin, cos, tan, asin, acos, atan, atan2, exp, ln, log2, log10, sqrt, mod, min, max, avg, lt, le, gt, ge, eq, nq, and, or, not, ifthen, switch, sign, floor, ceil, integer, toradians, todegrees, property/p, value/v, table/t)"),
             ))
         }
     })
@@ -306,112 +307,109 @@ fn block(ctx: &Ctx, node: Node, lines: &[Vec<f64>], two_d: bool) -> Result<Block
     Ok((cols, rows, vals))
 }
 
-/// A `<table>`: 1-D, 2-D or 3-D by the number of `<independentVar>`s.
+/// The most dimensions a table may have.
+pub const MAX_TABLE_DIMS: usize = 8;
+
+/// A `<table>` (FGTable): its dimension is the number of
+/// `<independentVar>`s (lookup `row`, `column`, `table`, `axis4`, ...);
+/// from three on, its `<tableData>`s are nested, one per breakpoint of the
+/// last axis, each a table of one dimension less with its own
+/// breakpoints.
 pub fn table(ctx: &Ctx, node: Node, names: &mut Names) -> Result<Table, Error> {
-    let mut vars: [Option<Expr>; 3] = [None, None, None];
+    let mut vars: Vec<Option<Expr>> = vec![None; MAX_TABLE_DIMS];
     let mut order = 0;
-    let mut data = Vec::new();
     for c in elements(node) {
         match c.tag_name().name() {
             "independentVar" => {
-                let slot = match c.attribute("lookup") {
-                    Some("row") => 0,
-                    Some("column") => 1,
-                    Some("table") => 2,
-                    None => order,
-                    Some(o) => {
-                        return Err(
-                            ctx.err(c, format!("unknown lookup `{o}` (row, column or table)"))
-                        )
-                    }
+                let lookup = c.attribute("lookup");
+                let slot = match lookup {
+                    Some("row") => Some(0),
+                    Some("column") => Some(1),
+                    Some("table") => Some(2),
+                    None => Some(order),
+                    Some(o) => o
+                        .strip_prefix("axis")
+                        .and_then(|n| n.parse::<usize>().ok())
+                        .filter(|n| *n >= 1)
+                        .map(|n| n - 1),
                 };
-                if slot > 2 || vars[slot].is_some() {
+                let Some(slot) = slot else {
                     return Err(ctx.err(
                         c,
-                        "a table has at most one row, one column and one table argument",
+                        format!(
+                            "unknown lookup `{}` (row, column, table or axisN)",
+                            lookup.unwrap_or_default()
+                        ),
                     ));
+                };
+                if slot >= MAX_TABLE_DIMS {
+                    return Err(ctx.err(
+                        c,
+                        format!("a table has at most {MAX_TABLE_DIMS} dimensions"),
+                    ));
+                }
+                if vars[slot].is_some() {
+                    return Err(ctx.err(c, format!("a second argument for axis {}", slot + 1)));
                 }
                 vars[slot] = Some(parameter(ctx, c, &ctx.text(c), names)?);
                 order += 1;
             }
-            "tableData" => data.push(c),
+            "tableData" => {}
             "description" | "documentation" => {}
             other => return Err(ctx.err(c, format!("unsupported table element <{other}>"))),
         }
     }
     let dims = vars.iter().take_while(|v| v.is_some()).count();
     if dims == 0 || vars[dims..].iter().any(Option::is_some) {
-        return Err(ctx.err(node, "a table needs a row argument, then optionally a column and a table argument (<independentVar lookup=\"row\">)"));
+        return Err(ctx.err(node, "a table needs a row argument, then optionally column, table, axis4, ... arguments, none missing (<independentVar lookup=\"row\">)"));
+    }
+    let grid = grid(ctx, node, dims)?;
+    Ok(Table {
+        args: vars.into_iter().flatten().collect(),
+        grid,
+    })
+}
+
+/// The data of a table or nested `<tableData>` of `dims` dimensions.
+fn grid(ctx: &Ctx, node: Node, dims: usize) -> Result<Grid, Error> {
+    let data: Vec<Node> = elements(node)
+        .filter(|c| c.tag_name().name() == "tableData")
+        .collect();
+    if dims <= 2 {
+        let leaf = if node.tag_name().name() == "tableData" && data.is_empty() {
+            node
+        } else {
+            match data.as_slice() {
+                [one] => *one,
+                [] => return Err(ctx.err(node, "missing element <tableData>")),
+                _ => return Err(ctx.err(node, "a 1-D or 2-D table has one <tableData>")),
+            }
+        };
+        let lines = table_lines(ctx, leaf)?;
+        let (cols, rows, data) = block(ctx, leaf, &lines, dims == 2)?;
+        return Ok(Grid::Leaf { rows, cols, data });
     }
     if data.is_empty() {
-        return Err(ctx.err(node, "missing element <tableData>"));
+        return Err(ctx.err(
+            node,
+            format!("a {dims}-D table needs one <tableData breakPoint=...> per breakpoint of its last axis"),
+        ));
     }
-    let mut vars = vars.into_iter().flatten();
-    let row_arg = vars.next().expect("row");
-    if dims < 3 {
-        if data.len() != 1 {
-            return Err(ctx.err(node, "a 1-D or 2-D table has one <tableData>"));
-        }
-        let lines = table_lines(ctx, data[0])?;
-        let (cols, rows, vals) = block(ctx, data[0], &lines, dims == 2)?;
-        let mut axes = vec![Axis {
-            arg: row_arg,
-            breakpoints: rows,
-        }];
-        if dims == 2 {
-            axes.push(Axis {
-                arg: vars.next().expect("column"),
-                breakpoints: cols,
-            });
-        }
-        return Ok(Table { axes, data: vals });
-    }
-    let col_arg = vars.next().expect("column");
-    let tab_arg = vars.next().expect("table");
-    let mut tabs = Vec::new();
-    let mut all = Vec::new();
-    let mut shape: Option<(Vec<f64>, Vec<f64>)> = None;
-    for d in &data {
+    let mut breakpoints = Vec::new();
+    let mut subs = Vec::new();
+    for d in data {
         let bp = d
             .attribute("breakPoint")
             .and_then(parse_number)
             .ok_or_else(|| {
                 ctx.err(
-                    *d,
-                    "a 3-D table's <tableData> needs a numeric breakPoint attribute",
+                    d,
+                    "a nested <tableData> needs a numeric breakPoint attribute",
                 )
             })?;
-        let lines = table_lines(ctx, *d)?;
-        let (cols, rows, vals) = block(ctx, *d, &lines, true)?;
-        match &shape {
-            Some((c, r)) if *c != cols || *r != rows => {
-                return Err(ctx.err(
-                    *d,
-                    "every block of a 3-D table must have the same row and column breakpoints",
-                ))
-            }
-            _ => shape = Some((cols, rows)),
-        }
-        tabs.push(bp);
-        all.extend(vals);
+        breakpoints.push(bp);
+        subs.push(grid(ctx, d, dims - 1)?);
     }
-    check_sorted(ctx, node, "table", &tabs)?;
-    let (cols, rows) = shape.expect("at least one block");
-    Ok(Table {
-        axes: vec![
-            Axis {
-                arg: row_arg,
-                breakpoints: rows,
-            },
-            Axis {
-                arg: col_arg,
-                breakpoints: cols,
-            },
-            Axis {
-                arg: tab_arg,
-                breakpoints: tabs,
-            },
-        ],
-        data: all,
-    })
+    check_sorted(ctx, node, "table", &breakpoints)?;
+    Ok(Grid::Nested { breakpoints, subs })
 }
