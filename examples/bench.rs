@@ -19,6 +19,18 @@
 //!   `W2_gen_bare_ns`, `W3_gen_bare_ns`: the same Newton on the kernels
 //!   alone (`trim::kernels::solve_level`, `solve_turn`: no checks of the
 //!   solution, no report, as the peer's harness), the ISA density included;
+//! * `J737_trim_ns`, `J737_linearize_ns`: JSBSim's 737 (`aircraft/737/737.xml`
+//!   of the jsbsim package, `flightlin::aero::FlightModel::Jsbsim`) on the
+//!   generic dual-number path: the level trim at 230 m/s, 10,000 m and the
+//!   9-state linearization at it; `JC172P_trim_ns`, `JC172P_linearize_ns`:
+//!   the c172p at 50 m/s, 1000 m, trimmed straight and level in all six axes
+//!   (its CG is off the centreline: no symmetric trim balances its roll).
+//!   The root is `FLIGHTLIN_JSBSIM_ROOT`, else the installed jsbsim
+//!   package's (`python3 -c "import jsbsim; ..."`); with neither one line
+//!   says so and the J* workloads are left out (the bench does not fail).
+//!   There are no generated-code J* figures: the trainer's generated code
+//!   is checked into the crate, and another aircraft's would need a build
+//!   step (`flightlin codegen`, then compiling it into this binary);
 //! * `residual_ns`: one `f64` evaluation of the residual, the floor;
 //! * `symbolic_ms`: the symbolic derivation of both chapter forms (all 100
 //!   entries of `M`, `K`, `U`, in the normal form and the groups).
@@ -78,6 +90,105 @@ fn rel_err<const R: usize, const C: usize>(
         }
     }
     e
+}
+
+/// The JSBSim root holding `aircraft/`: `FLIGHTLIN_JSBSIM_ROOT`, else the
+/// installed jsbsim package's; `Err` says why there is none.
+fn jsbsim_root() -> Result<std::path::PathBuf, String> {
+    if let Some(r) = std::env::var_os("FLIGHTLIN_JSBSIM_ROOT") {
+        let r = std::path::PathBuf::from(r);
+        return if r.join("aircraft").is_dir() {
+            Ok(r)
+        } else {
+            Err(format!(
+                "FLIGHTLIN_JSBSIM_ROOT={} has no aircraft/ directory",
+                r.display()
+            ))
+        };
+    }
+    let out = std::process::Command::new("python3")
+        .args(["-c", "import jsbsim; print(jsbsim.get_default_root_dir())"])
+        .stderr(std::process::Stdio::null())
+        .output()
+        .map_err(|e| format!("FLIGHTLIN_JSBSIM_ROOT is not set and python3 cannot run ({e})"))?;
+    if !out.status.success() {
+        return Err("FLIGHTLIN_JSBSIM_ROOT is not set and python3 has no jsbsim package".into());
+    }
+    let r = std::path::PathBuf::from(String::from_utf8_lossy(&out.stdout).trim());
+    if r.join("aircraft").is_dir() {
+        Ok(r)
+    } else {
+        Err(format!(
+            "the jsbsim package's root {} has no aircraft/",
+            r.display()
+        ))
+    }
+}
+
+/// A JSBSim workload's figures: the trim and the linearization at it (ns),
+/// the trim's iterations, `alpha` and controls.
+struct JsbsimFigures {
+    trim_ns: f64,
+    linearize_ns: f64,
+    iterations: usize,
+    alpha: f64,
+    controls: [f64; 4],
+}
+
+/// Time the trim of the JSBSim aircraft `name` (from `root`) at `cond`
+/// from `alpha` and the controls `(model's start thrust, de, da, dr)`, and
+/// the 9-state linearization at it (dual numbers, `linearize_rigid_fast`
+/// in the trim's air: density, altitude and speed of sound).
+fn jsbsim_workload(
+    root: &std::path::Path,
+    name: &str,
+    cond: &FlightCondition,
+    alpha: f64,
+    surfaces: [f64; 3],
+    (n, batches): (usize, usize),
+) -> Result<JsbsimFigures, String> {
+    use flightlin::aero::buildup::{ModelChecks, NonlinearAircraft};
+    use flightlin::aero::flight_model::FlightModel;
+    let file = root.join("aircraft").join(name).join(format!("{name}.xml"));
+    let ac: NonlinearAircraft<FlightModel> = flightlin::io::jsbsim::load(&file)
+        .map_err(|e| e.to_string())?
+        .into();
+    let mut start = TrimPoint {
+        alpha,
+        ..TrimPoint::default()
+    };
+    start.controls = ac.aero.start_controls().unwrap_or(start.controls);
+    start.controls[1..].copy_from_slice(&surfaces);
+    let opts = TrimOptions {
+        start: Some(start),
+        ..TrimOptions::default()
+    };
+    let t = trim(&ac, cond, &opts).map_err(|e| e.to_string())?;
+    let trim_ns = median_ns(
+        || {
+            let r = trim(black_box(&ac), black_box(cond), black_box(&opts));
+            black_box(&r);
+        },
+        n,
+        batches,
+    );
+    let rigid = ac.in_air(t.air);
+    linearize_rigid_fast(&rigid, &t.state, &t.controls).map_err(|e| e.to_string())?;
+    let linearize_ns = median_ns(
+        || {
+            let r = linearize_rigid_fast(&rigid, black_box(&t.state), black_box(&t.controls));
+            black_box(&r);
+        },
+        n,
+        batches,
+    );
+    Ok(JsbsimFigures {
+        trim_ns,
+        linearize_ns,
+        iterations: t.iterations,
+        alpha: t.alpha,
+        controls: t.controls.into(),
+    })
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -325,6 +436,51 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         batches,
     );
 
+    // the JSBSim aircraft (benches/README.md): the 737's level trim from
+    // alpha 0.05, de -0.2 (the trim's first retry start: at a command of
+    // exactly 0 a zero-centred aerosurface_scale has derivative 0) and
+    // the model's start thrust; the c172p's six-axis straight trim (a
+    // coordinated turn at psi' = 0: alpha, beta, dT, de, da, dr) from the
+    // same with da = dr = 0.01
+    let jn = if quick { (5, 3) } else { (2000, 15) };
+    let mut jsbsim_lines: Vec<String> = Vec::new();
+    let mut jsbsim_json = serde_json::Map::new();
+    match jsbsim_root() {
+        Err(why) => jsbsim_lines.push(format!("J* workloads not run: {why}")),
+        Ok(root) => {
+            let cases = [
+                (
+                    "J737",
+                    "737",
+                    FlightCondition::level(230.0, 10000.0),
+                    [-0.2, 0.0, 0.0],
+                ),
+                (
+                    "JC172P",
+                    "c172p",
+                    FlightCondition::turn_rate(50.0, 1000.0, 0.0),
+                    [-0.2, 0.01, 0.01],
+                ),
+            ];
+            for (key, name, cond, surfaces) in cases {
+                match jsbsim_workload(&root, name, &cond, 0.05, surfaces, jn) {
+                    Err(why) => jsbsim_lines.push(format!("{key} not run: {name}: {why}")),
+                    Ok(f) => {
+                        jsbsim_lines.push(format!(
+                            "{key:<7} trim       {:>10.1} ns   ({} iterations; alpha {:.6e}, controls {:?})",
+                            f.trim_ns, f.iterations, f.alpha, f.controls
+                        ));
+                        jsbsim_lines
+                            .push(format!("{key:<7} linearize  {:>10.1} ns", f.linearize_ns));
+                        jsbsim_json.insert(format!("{key}_trim_ns"), f.trim_ns.into());
+                        jsbsim_json.insert(format!("{key}_linearize_ns"), f.linearize_ns.into());
+                        jsbsim_json.insert(format!("{key}_iterations"), f.iterations.into());
+                    }
+                }
+            }
+        }
+    }
+
     // W5: A, B against the explicit derivation
     let lin = linearize_rigid_fast(&rigid, &x0, &u0)?;
     let (ar, br) = state_space_explicit(&rigid, &x0, &u0)?;
@@ -391,9 +547,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
 
     if json {
-        println!(
-            "{}",
-            serde_json::json!({
+        // a J* workload that did not run says why on stderr (stdout holds
+        // the one JSON object)
+        for l in jsbsim_lines.iter().filter(|l| l.contains("not run")) {
+            eprintln!("{l}");
+        }
+        let mut out = serde_json::json!({
                 "W1_ns": w1_ns,
                 "W1_gen_ns": w1_gen_ns,
                 "W1_gen_into_ns": w1_gen_into_ns,
@@ -412,8 +571,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 "W5_max_rel_err": w5,
                 "residual_ns": residual_ns,
                 "symbolic_ms": symbolic_ms,
-            })
-        );
+        });
+        if let Some(o) = out.as_object_mut() {
+            o.extend(jsbsim_json);
+        }
+        println!("{out}");
     } else {
         println!(
             "flightlin benchmark (trainer){}",
@@ -446,6 +608,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         println!("W4 sweep {grid}x{grid} cold     {w4_cold_s:>10.4} s    ({:.0} points/s, {w4_cold_trimmed} trimmed)", points / w4_cold_s);
         println!("W5 max rel err A, B     {w5:>10.2e}");
         println!("symbolic chapter forms  {symbolic_ms:>10.2} ms   (both, 100 entries, derived and in the groups)");
+        for l in &jsbsim_lines {
+            println!("{l}");
+        }
     }
     Ok(())
 }
