@@ -4,7 +4,7 @@ docstrings are those of the compiled module (help(flightlin.Aircraft))."""
 from __future__ import annotations
 
 import os
-from typing import Any, Dict, List, Optional, Sequence, Tuple, Union, final
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union, final
 
 import numpy as np
 import numpy.typing as npt
@@ -307,7 +307,14 @@ class Aircraft:
     ) -> TransferFunction: ...
     def sweep(self, speed: _Range, altitude: _Range, *, cold: bool = False) -> Dict[str, npt.NDArray[Any]]: ...
 
-def load(path: _PathLike) -> Aircraft: ...
+def load(
+    path: _PathLike,
+    set: Optional[Mapping[str, float]] = None,
+    jsbsim_root: Optional[_PathLike] = None,
+) -> Aircraft:
+    """Read an aircraft file: derivative (.toml, .json), build-up (.toml) or
+    JSBSim (.xml); `set` and `jsbsim_root` (JSBSim only) as --set and
+    --jsbsim-root."""
 def default_aircraft() -> Aircraft: ...
 def verify(
     hand: Union[_PathLike, Dict[str, Any]],

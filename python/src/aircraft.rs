@@ -1,5 +1,6 @@
-//! `Aircraft`, `load` and `default_aircraft`: both kinds of aircraft file
-//! and what the command line does with them.
+//! `Aircraft`, `load` and `default_aircraft`: every kind of aircraft file
+//! (derivative, build-up, JSBSim) and what the command line does with
+//! them.
 
 use crate::errors::{input_error, labelled, OrRaise};
 use crate::modes::Mode;
@@ -16,6 +17,7 @@ use flightlin::analysis::trim::{trim, FlightCondition, TrimOptions};
 use flightlin::cli::flight::{is_nonlinear_file, load_nonlinear, FlightArgs};
 use flightlin::cli::modes::{modes_report, twelve_state_report};
 use flightlin::io::aircraft_file::{self, DEFAULT_AIRCRAFT_SOURCE};
+use flightlin::io::jsbsim::{is_jsbsim_file, load_with, Options};
 use flightlin::io::report::linearize_report;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -26,7 +28,8 @@ use std::sync::Arc;
 pub enum Kind {
     /// The chapter's model: derivatives at the reference of the file.
     Derivative(Arc<DerivativeAircraft>),
-    /// A coefficient build-up, trimmed at a flight condition first.
+    /// A coefficient build-up or a JSBSim aircraft, trimmed at a flight
+    /// condition first.
     Nonlinear(Arc<NonlinearAircraft<FlightModel>>),
 }
 
@@ -100,9 +103,9 @@ impl Condition {
 
 /// An aircraft: a derivative aircraft (the chapter's model, linearized at
 /// the reference of its file, e.g. aircraft/navion.toml) or a nonlinear
-/// aircraft (a coefficient build-up, trimmed at a flight condition first,
-/// e.g. aircraft/trainer.toml). Made by flightlin.load() or
-/// flightlin.default_aircraft().
+/// aircraft (a coefficient build-up such as aircraft/trainer.toml, or a
+/// JSBSim aircraft .xml, trimmed at a flight condition first). Made by
+/// flightlin.load() or flightlin.default_aircraft().
 ///
 /// Flight conditions are in SI units and radians, named as the command
 /// line's options (speed= is --speed, turn_rate= is --turn-rate, ...); at
@@ -486,20 +489,85 @@ impl Aircraft {
     }
 }
 
-/// Read an aircraft file (.toml or .json): a derivative aircraft (a
-/// `[derivatives]` table, e.g. aircraft/navion.toml) or a nonlinear
-/// aircraft (an `[aero]` table, e.g. aircraft/trainer.toml), told apart as
-/// the command line tells them. Errors: FileError naming the file, the key
-/// and the line.
+/// Read an aircraft file: a derivative aircraft (.toml or .json with a
+/// `[derivatives]` table, e.g. aircraft/navion.toml), a nonlinear aircraft
+/// (a coefficient build-up, .toml with an `[aero]` table, e.g.
+/// aircraft/trainer.toml) or a JSBSim aircraft (.xml,
+/// ROOT/aircraft/NAME/NAME.xml), told apart as the command line tells them.
+///
+/// For a JSBSim aircraft only: `set` is a dict {property name: value in
+/// JSBSim's units} of properties held at a value, cutting out what writes
+/// them, as the command line's `--set NAME=VALUE` (e.g.
+/// {"fcs/flap-cmd-norm": 0.5}); `jsbsim_root` is the JSBSim root (the
+/// folder holding aircraft/, engine/ and systems/), as `--jsbsim-root`
+/// (default: found from the file's place). Either given for another kind
+/// of file is an InputError naming it. Errors: FileError naming the file,
+/// the key or element and the line (a property of `set` that the aircraft
+/// does not have is named).
 #[pyfunction]
-pub fn load(py: Python<'_>, path: PathBuf) -> PyResult<Aircraft> {
+#[pyo3(signature = (path, set = None, jsbsim_root = None))]
+pub fn load(
+    py: Python<'_>,
+    path: PathBuf,
+    set: Option<Bound<'_, PyDict>>,
+    jsbsim_root: Option<PathBuf>,
+) -> PyResult<Aircraft> {
     let source = path.display().to_string();
-    let kind = if is_nonlinear_file(&path) {
+    let kind = if is_jsbsim_file(&path) {
+        let opts = Options {
+            root: jsbsim_root,
+            set: held_properties(py, set)?,
+        };
+        let ac = py.detach(|| load_with(&path, &opts)).or_raise(py)?;
+        Kind::Nonlinear(Arc::new(ac.into()))
+    } else if let Some(arg) = [
+        ("set", set.is_some()),
+        ("jsbsim_root", jsbsim_root.is_some()),
+    ]
+    .into_iter()
+    .find_map(|(arg, given)| given.then_some(arg))
+    {
+        return Err(input_error(
+            py,
+            arg,
+            format!(
+                "`{arg}` is for a JSBSim aircraft (a .xml file, as --{}); {source} is not one",
+                arg.replace('_', "-")
+            ),
+        ));
+    } else if is_nonlinear_file(&path) {
         Kind::Nonlinear(Arc::new(load_nonlinear(&path).or_raise(py)?))
     } else {
         Kind::Derivative(Arc::new(aircraft_file::load(&path).or_raise(py)?))
     };
     Ok(Aircraft { kind, source })
+}
+
+/// The `set=` dict as the command line's `--set` values: each name
+/// trimmed and not empty, each value a finite number (a str key or a value
+/// that is not a number is a TypeError), in the dict's order.
+fn held_properties(py: Python<'_>, set: Option<Bound<'_, PyDict>>) -> PyResult<Vec<(String, f64)>> {
+    let Some(set) = set else {
+        return Ok(Vec::new());
+    };
+    let mut out = Vec::with_capacity(set.len());
+    for (k, v) in set.iter() {
+        let name: String = k.extract()?;
+        let value: f64 = v.extract()?;
+        let name = name.trim();
+        if name.is_empty() {
+            return Err(input_error(py, "set", "empty property name"));
+        }
+        if !value.is_finite() {
+            return Err(input_error(
+                py,
+                "set",
+                format!("`{name}`: the value must be finite, got {value}"),
+            ));
+        }
+        out.push((name.to_string(), value));
+    }
+    Ok(out)
 }
 
 /// The built-in default aircraft: the Ryan Navion of aircraft/navion.toml

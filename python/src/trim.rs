@@ -15,7 +15,7 @@ use flightlin::analysis::position::{linearize12, state12};
 use flightlin::analysis::trim::{trim, FlightCondition, TrimOptions, TrimResult};
 use flightlin::cli::flight::{check_speed, describe, trim_text, NAV_ROWS};
 use flightlin::io::report::{linearize_report, NamedSystem};
-use flightlin::model::equations::{input, row, state};
+use flightlin::model::equations::{row, state};
 use flightlin::Result;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -148,12 +148,15 @@ impl Trim {
         Ok(d)
     }
 
-    /// The trimmed controls by name: dT (throttle fraction, 0 to 1), de,
-    /// da, dr (rad).
+    /// The trimmed controls by name, as `flightlin trim --format json`
+    /// names them: dT (throttle fraction, 0 to 1), de, da, dr (rad) of a
+    /// build-up; thrust-input-N (N per engine), fcs/elevator-cmd-norm,
+    /// fcs/aileron-cmd-norm, fcs/rudder-cmd-norm (JSBSim's commands, -1 to
+    /// 1) of a JSBSim aircraft.
     #[getter]
     fn controls<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
-        for (i, n) in input::NAMES.iter().enumerate() {
+        for (i, n) in self.ac.aero.input_names().iter().enumerate() {
             d.set_item(*n, self.t.controls[i])?;
         }
         Ok(d)

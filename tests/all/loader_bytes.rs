@@ -5,12 +5,28 @@
 //! path, never panics, and an `Ok` aircraft validates and holds finite,
 //! physical values. Also the regression inputs found by fuzzing
 //! (`fuzz/seeds/`).
+//!
+//! The JSBSim loader (`io::jsbsim`, which reads files, not text) on the
+//! seeds of `fuzz/seeds/jsbsim_aircraft/` and on about 1,500 deterministic
+//! mutations of the hand-written mini aircraft (its flight control inlined)
+//! and of the seeds' richer aircraft: byte flips, truncations, every line
+//! deleted and duplicated, every element duplicated, every number replaced
+//! by NaN, inf, huge and tiny exponents and text that is not a number,
+//! table breakpoints unsorted, equal or a subnormal apart, units and
+//! element names mangled, an entity-expansion bomb. The contract checked is
+//! the fuzz target's, `fuzz/common/jsbsim.rs` (included below): no panic,
+//! an `Error::File` when refused, a finite physical aircraft when accepted,
+//! its actions at a plain state finite when its model is tame.
 
 use flightlin::io::aircraft_file::buildup;
 use flightlin::io::aircraft_file::{self, FileFormat};
 use flightlin::io::verify;
 use flightlin::Error;
 use proptest::prelude::*;
+
+/// The JSBSim loader's contract, shared with the fuzz target.
+#[path = "../../fuzz/common/jsbsim.rs"]
+mod jsbsim_contract;
 
 const NAVION_TOML: &str = include_str!("../../aircraft/navion.toml");
 const NAVION_JSON: &str = include_str!("../../aircraft/navion.json");
@@ -288,4 +304,429 @@ fn fuzz_seeds_and_regressions() {
         }
     }
     assert!(n > 0, "no seeds found");
+}
+
+// ---- the JSBSim loader ----
+
+/// The mini aircraft (`tests/data/jsbsim/aircraft/mini`) with its flight
+/// control inlined: the fuzz target's first seed.
+const JSBSIM_MINI: &str = include_str!("../../fuzz/seeds/jsbsim_aircraft/mini_inline.xml");
+/// A richer aircraft without includes (tables of 1 to 3 dimensions, most
+/// flight-control components and math elements).
+const JSBSIM_RICH: &str = include_str!("../../fuzz/seeds/jsbsim_aircraft/rich.xml");
+
+/// A fresh folder with the seeds' engine files (removed on drop).
+struct JsbsimDir(std::path::PathBuf);
+
+impl JsbsimDir {
+    fn new(what: &str) -> Self {
+        use std::sync::atomic::{AtomicUsize, Ordering};
+        static N: AtomicUsize = AtomicUsize::new(0);
+        let d = std::env::temp_dir().join(format!(
+            "flightlin-loader-bytes-{what}-{}-{}",
+            std::process::id(),
+            N.fetch_add(1, Ordering::SeqCst)
+        ));
+        std::fs::create_dir_all(&d).expect("tempdir");
+        jsbsim_contract::prepare_dir(&d);
+        JsbsimDir(d)
+    }
+
+    /// Write `bytes` as `NAME.xml` in the folder and check the contract;
+    /// the panic's message if it is broken.
+    fn check(
+        &self,
+        name: &str,
+        bytes: &[u8],
+    ) -> std::result::Result<jsbsim_contract::Outcome, String> {
+        let path = self.0.join(format!("{name}.xml"));
+        std::fs::write(&path, bytes).expect("write");
+        std::panic::catch_unwind(|| jsbsim_contract::check_file(&path)).map_err(|e| {
+            e.downcast_ref::<String>()
+                .cloned()
+                .or_else(|| e.downcast_ref::<&str>().map(|s| s.to_string()))
+                .unwrap_or_else(|| "a panic".into())
+        })
+    }
+}
+
+impl Drop for JsbsimDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+/// The values a number of a JSBSim file is replaced by.
+const JSBSIM_REPLACEMENTS: [&str; 20] = [
+    "nan", "NaN", "-nan", "inf", "-inf", "infinity", "1e308", "-1e308", "1e400", "1e99999",
+    "1e-320", "0", "-0", "-1", "abc", "", "1,5", "0x10", "1e", "+.5e-3",
+];
+
+/// The byte range of the first element `<tag ...>...</tag>` (or `<tag/>`)
+/// at or after `from`, nesting of the same tag counted.
+fn element_range(text: &str, tag: &str, from: usize) -> Option<(usize, usize)> {
+    let open = format!("<{tag}");
+    let close = format!("</{tag}>");
+    let is_open = |i: usize| {
+        text[i..].starts_with(&open)
+            && text[i + open.len()..]
+                .chars()
+                .next()
+                .is_some_and(|c| c == '>' || c == '/' || c.is_whitespace())
+    };
+    let start = (from..text.len()).find(|&i| text.is_char_boundary(i) && is_open(i))?;
+    let head_end = start + text[start..].find('>')? + 1;
+    if text[..head_end].ends_with("/>") {
+        return Some((start, head_end));
+    }
+    let mut depth = 1;
+    let mut i = head_end;
+    while i < text.len() {
+        if is_open(i) {
+            let e = i + text[i..].find('>')? + 1;
+            if !text[..e].ends_with("/>") {
+                depth += 1;
+            }
+            i = e;
+        } else if text[i..].starts_with(&close) {
+            depth -= 1;
+            i += close.len();
+            if depth == 0 {
+                return Some((start, i));
+            }
+        } else {
+            i += text[i..].chars().next().map_or(1, char::len_utf8);
+        }
+    }
+    None
+}
+
+/// Every element tag of a file, each once.
+fn element_tags(text: &str) -> Vec<String> {
+    let mut tags: Vec<String> = Vec::new();
+    for (i, _) in text.match_indices('<') {
+        let rest = &text[i + 1..];
+        if rest.starts_with(['/', '?', '!']) {
+            continue;
+        }
+        let name: String = rest
+            .chars()
+            .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
+            .collect();
+        if !name.is_empty() && !tags.contains(&name) {
+            tags.push(name);
+        }
+    }
+    tags
+}
+
+/// The deterministic mutations of a JSBSim file, each with a label.
+fn jsbsim_mutations(base: &str) -> Vec<(String, Vec<u8>)> {
+    let b = base.as_bytes();
+    let mut out: Vec<(String, Vec<u8>)> = Vec::new();
+    // byte flips spread over the file, every bit
+    for k in 0..160usize {
+        let i = (k * 7919 + 13) % b.len();
+        let mut m = b.to_vec();
+        m[i] ^= 1 << (k % 8);
+        out.push((format!("flip bit {} of byte {i}", k % 8), m));
+    }
+    // truncations
+    for k in 0..40usize {
+        let n = b.len() * k / 40;
+        out.push((format!("truncated to {n} bytes"), b[..n].to_vec()));
+    }
+    // every line deleted, every line duplicated
+    let lines: Vec<&str> = base.split('\n').collect();
+    for i in 0..lines.len() {
+        let mut l = lines.clone();
+        l.remove(i);
+        out.push((format!("line {} deleted", i + 1), l.join("\n").into_bytes()));
+        let mut l = lines.clone();
+        l.insert(i, lines[i]);
+        out.push((
+            format!("line {} duplicated", i + 1),
+            l.join("\n").into_bytes(),
+        ));
+    }
+    // every element duplicated (the first and the last of each tag), and
+    // emptied
+    for tag in element_tags(base) {
+        let mut from = 0;
+        let mut ranges = Vec::new();
+        while let Some((s, e)) = element_range(base, &tag, from) {
+            ranges.push((s, e));
+            from = s + 1;
+        }
+        let picks: Vec<(usize, usize)> = match (ranges.first(), ranges.last()) {
+            (Some(f), Some(l)) if f != l => vec![*f, *l],
+            (Some(f), _) => vec![*f],
+            _ => Vec::new(),
+        };
+        for (s, e) in picks {
+            let el = &base[s..e];
+            out.push((
+                format!("<{tag}> at byte {s} duplicated"),
+                format!("{}{el}\n{el}{}", &base[..s], &base[e..]).into_bytes(),
+            ));
+            out.push((
+                format!("<{tag}> at byte {s} emptied"),
+                format!("{}<{tag}/>{}", &base[..s], &base[e..]).into_bytes(),
+            ));
+        }
+    }
+    // every number replaced by each of the replacements
+    for (k, (s, e)) in numbers(b).into_iter().enumerate() {
+        for r in JSBSIM_REPLACEMENTS {
+            out.push((
+                format!("number {k} (`{}`) replaced by `{r}`", &base[s..e]),
+                format!("{}{r}{}", &base[..s], &base[e..]).into_bytes(),
+            ));
+        }
+    }
+    // edits of a kind
+    let edits: [(&str, &str); 14] = [
+        ("unit=\"", "unit=\"X"),
+        ("name=\"", "name=\"/"),
+        ("<x>", "<x> 1 2 </x><x>"),
+        ("<product>", "<product/><product>"),
+        ("<product>", "<quotient>"),
+        (
+            "<sum>",
+            "<sum> <value> 1e308 </value> <value> 1e308 </value>",
+        ),
+        ("<property>", "<property> -"),
+        ("<property>", "<property>[0]"),
+        ("</tableData>", " 1 </tableData>"),
+        ("<tableData>", "<tableData> x "),
+        ("<independentVar>", "<independentVar lookup=\"table\">"),
+        ("aero/alpha-rad", "aero/alpha-rad[1]"),
+        ("fcs/", "fcs//"),
+        ("<?xml version=\"1.0\"?>", "\u{feff}<?xml version=\"1.0\"?>"),
+    ];
+    for (from, to) in edits {
+        out.push((
+            format!("every `{from}` made `{to}`"),
+            base.replace(from, to).into_bytes(),
+        ));
+        out.push((
+            format!("the first `{from}` made `{to}`"),
+            base.replacen(from, to, 1).into_bytes(),
+        ));
+    }
+    out
+}
+
+/// Table edits of the mini aircraft's lift table: unsorted, equal, a
+/// subnormal apart, non-finite.
+const MINI_TABLE_EDITS: [(&str, &str); 11] = [
+    ("0.3   1.5", "1e-320   1.5"),
+    ("-0.2  -0.8", "-1e-320  -0.8"),
+    (
+        "-0.2  -0.8\n               0.0   0.2",
+        "0.0   0.2\n              -0.2  -0.8",
+    ),
+    (
+        "0.0   0.2\n               0.3   1.5",
+        "0.3   0.2\n               0.0   1.5",
+    ),
+    (
+        "0.0   0.2\n               0.3   1.5",
+        "0.0   0.2\n               0.0   1.5",
+    ),
+    ("-0.2  -0.8", "-0.2  nan"),
+    ("-0.2  -0.8", "-inf  -0.8"),
+    ("0.3   1.5", "0.3   1e308"),
+    ("-0.2  -0.8", "-0.2  -1e308"),
+    ("-0.2  -0.8\n               0.0   0.2", "-0.2  -0.8"),
+    ("-0.2  -0.8", "-0.2"),
+];
+
+/// An entity-expansion bomb in a description of the file.
+fn entity_bomb(base: &str) -> String {
+    let mut ents = String::from("<!ENTITY a0 \"aaaaaaaaaa\">");
+    for i in 1..10 {
+        ents += &format!("<!ENTITY a{i} \"{}\">", format!("&a{};", i - 1).repeat(10));
+    }
+    base.replacen(
+        "<fdm_config",
+        &format!("<!DOCTYPE fdm_config [{ents}]>\n<fdm_config"),
+        1,
+    )
+    .replacen("<metrics>", "<metrics><description>&a9;</description>", 1)
+}
+
+/// Every mutation of the two aircraft, labelled by base and mutation.
+fn jsbsim_cases() -> Vec<(String, Vec<u8>)> {
+    let mut cases = Vec::new();
+    for (base_name, base) in [("mini", JSBSIM_MINI), ("rich", JSBSIM_RICH)] {
+        for (label, bytes) in jsbsim_mutations(base) {
+            cases.push((format!("{base_name}: {label}"), bytes));
+        }
+    }
+    for (from, to) in MINI_TABLE_EDITS {
+        assert!(JSBSIM_MINI.contains(from), "{from}");
+        cases.push((
+            format!("mini: the lift table's `{from}` made `{to}`"),
+            JSBSIM_MINI.replacen(from, to, 1).into_bytes(),
+        ));
+    }
+    cases.push((
+        "mini: an entity bomb".into(),
+        entity_bomb(JSBSIM_MINI).into_bytes(),
+    ));
+    cases
+}
+
+/// The mutations that break the contract by a finding reported and not yet
+/// fixed in `src/`, each with its minimal reproducer in
+/// `fuzz/seeds/jsbsim_aircraft/finding_*.xml`: tolerated by
+/// [`jsbsim_mutations_never_panic`] (and printed), refused by the ignored
+/// [`jsbsim_findings_are_fixed`], which says when they are fixed (then
+/// empty this list and rename the seeds `regression_*.xml`).
+const JSBSIM_KNOWN: [(&str, &str); 8] = [
+    // a finite number times its unit's factor overflows to inf and is kept
+    // (io::jsbsim::mass::native): finding_unit_overflow.xml
+    ("rich: number 5 (`16`) replaced by `1e308`", "unit overflow"),
+    ("rich: number 6 (`11`) replaced by `1e308`", "unit overflow"),
+    // breakpoints a subnormal apart: the interpolation's 1 / (x1 - x0) is
+    // inf (aero::jsbsim::table::interp): finding_subnormal_breakpoint_gap.xml
+    ("mini: number 37 (`0.3`) replaced by `1e-320`", "subnormal gap"),
+    ("rich: number 76 (`0.3`) replaced by `1e-320`", "subnormal gap"),
+    ("rich: number 85 (`0.5`) replaced by `1e-320`", "subnormal gap"),
+    ("rich: number 92 (`30`) replaced by `1e-320`", "subnormal gap"),
+    ("rich: number 94 (`0.5`) replaced by `1e-320`", "subnormal gap"),
+    (
+        "mini: the lift table's `0.3   1.5` made `1e-320   1.5`",
+        "subnormal gap",
+    ),
+];
+
+/// The mini aircraft and the rich one load, tame, with finite actions.
+#[test]
+fn jsbsim_bases_load() {
+    let dir = JsbsimDir::new("jsbsim-bases");
+    for (name, text) in [("mini", JSBSIM_MINI), ("rich", JSBSIM_RICH)] {
+        assert_eq!(
+            dir.check(name, text.as_bytes()),
+            Ok(jsbsim_contract::Outcome::Loaded {
+                tame: true,
+                finite: true
+            }),
+            "{name}"
+        );
+    }
+}
+
+/// Every mutation of the two aircraft keeps the contract; a good share of
+/// them loads and a good share is refused (the mutations reach both
+/// sides).
+#[test]
+fn jsbsim_mutations_never_panic() {
+    let dir = JsbsimDir::new("jsbsim-mutations");
+    let cases = jsbsim_cases();
+    let (mut loaded, mut refused, mut not_finite) = (0, 0, 0);
+    let (mut broken, mut known) = (Vec::new(), Vec::new());
+    for (label, bytes) in &cases {
+        match dir.check("mutated", bytes) {
+            Ok(jsbsim_contract::Outcome::Loaded { finite, .. }) => {
+                loaded += 1;
+                not_finite += usize::from(!finite);
+            }
+            Ok(jsbsim_contract::Outcome::Refused { .. }) => refused += 1,
+            Err(msg) => match JSBSIM_KNOWN.iter().find(|(l, _)| l == label) {
+                Some((_, finding)) => known.push(format!("{label} ({finding}): {msg}")),
+                None => broken.push(format!("{label}: {msg}")),
+            },
+        }
+    }
+    if !known.is_empty() {
+        println!(
+            "{} mutations break the contract by the known findings (fuzz/seeds/jsbsim_aircraft/finding_*.xml):\n{}",
+            known.len(),
+            known.join("\n")
+        );
+    }
+    assert!(
+        broken.is_empty(),
+        "{} of {} mutations break the JSBSim loader's contract:\n{}",
+        broken.len(),
+        cases.len(),
+        broken.join("\n")
+    );
+    assert!(cases.len() > 1000, "{} mutations", cases.len());
+    println!(
+        "{} mutations: {loaded} loaded ({not_finite} of them, not tame, with non-finite actions), {refused} refused",
+        cases.len()
+    );
+    assert!(
+        loaded > 200 && refused > 200,
+        "{loaded} loaded, {refused} refused ({not_finite} with non-finite actions, not tame)"
+    );
+}
+
+/// Every seed and regression input of the JSBSim fuzz target keeps the
+/// contract; the valid seeds load, tame, with finite actions.
+#[test]
+fn jsbsim_fuzz_seeds_and_regressions() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/seeds/jsbsim_aircraft");
+    let dir = JsbsimDir::new("jsbsim-seeds");
+    let valid = ["mini_inline.xml", "mini_no_engine.xml", "rich.xml"];
+    let mut n = 0;
+    for e in std::fs::read_dir(&root).expect("fuzz/seeds/jsbsim_aircraft") {
+        let path = e.expect("entry").path();
+        let name = path
+            .file_name()
+            .expect("name")
+            .to_string_lossy()
+            .into_owned();
+        let bytes = std::fs::read(&path).expect("readable");
+        let got = dir.check("seed", &bytes);
+        match got {
+            // a reported finding, not yet fixed (see JSBSIM_KNOWN)
+            Err(msg) if name.starts_with("finding_") => println!("seed {name}: {msg}"),
+            Err(msg) => panic!("seed {name}: {msg}"),
+            Ok(o) if valid.contains(&name.as_str()) => assert_eq!(
+                o,
+                jsbsim_contract::Outcome::Loaded {
+                    tame: true,
+                    finite: true
+                },
+                "{name}"
+            ),
+            Ok(_) => {}
+        }
+        n += 1;
+    }
+    assert!(n >= valid.len(), "{n} seeds");
+}
+
+/// The known findings (`JSBSIM_KNOWN` and the `finding_*.xml` seeds) keep
+/// the contract: fails until `src/` fixes them (run with `--ignored`).
+#[test]
+#[ignore = "known findings of the JSBSim fuzzing, reported and not yet fixed in src/"]
+fn jsbsim_findings_are_fixed() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/seeds/jsbsim_aircraft");
+    let dir = JsbsimDir::new("jsbsim-findings");
+    let mut broken = Vec::new();
+    for e in std::fs::read_dir(&root).expect("fuzz/seeds/jsbsim_aircraft") {
+        let path = e.expect("entry").path();
+        let name = path.file_name().expect("name").to_string_lossy().into_owned();
+        if name.starts_with("finding_") {
+            if let Err(msg) = dir.check("seed", &std::fs::read(&path).expect("readable")) {
+                broken.push(format!("{name}: {msg}"));
+            }
+        }
+    }
+    let cases = jsbsim_cases();
+    for (label, finding) in JSBSIM_KNOWN {
+        let (_, bytes) = cases
+            .iter()
+            .find(|(l, _)| l == label)
+            .unwrap_or_else(|| panic!("no mutation `{label}`"));
+        if let Err(msg) = dir.check("mutated", bytes) {
+            broken.push(format!("{label} ({finding}): {msg}"));
+        }
+    }
+    assert!(broken.is_empty(), "still broken:\n{}", broken.join("\n"));
 }

@@ -114,6 +114,49 @@ fn with_include(
     f(ctx, node)
 }
 
+/// `f` on the element `node`, or, if it has a `file` attribute, on the
+/// included file's root element (FGModelLoader: a model's file is found
+/// in `dirs`). A local element with children besides the include is an
+/// error: JSBSim merges the two, which flightlin does only for the
+/// sections of functions and components ([`with_include`]).
+fn one_of_include<T>(
+    ctx: &Ctx,
+    node: Node,
+    dirs: &[PathBuf],
+    f: impl FnOnce(&Ctx, Node) -> Result<T>,
+) -> Result<T> {
+    let Some(file) = node.attribute("file") else {
+        return f(ctx, node);
+    };
+    if elements(node).next().is_some() {
+        return Err(ctx.err(
+            node,
+            "an element with both a `file` include and children of its own (flightlin reads one or the other here)",
+        ));
+    }
+    let path = find_include(dirs, file).ok_or_else(|| {
+        ctx.err(
+            node,
+            format!("include `{file}` not found in {}", list(dirs)),
+        )
+    })?;
+    let src = Source::read(&path)?;
+    let doc = src.parse()?;
+    let inner = Ctx { path: &path };
+    let top = doc.root_element();
+    if top.tag_name().name() != node.tag_name().name() {
+        return Err(inner.err(
+            top,
+            format!(
+                "expected <{}> (included from {})",
+                node.tag_name().name(),
+                ctx.path.display()
+            ),
+        ));
+    }
+    f(&inner, top)
+}
+
 /// A flight-control or system section, and its top-level functions.
 fn read_section(ctx: &Ctx, node: Node, g: &mut Gathered) -> Result<()> {
     let sec = fcs::section(ctx, node, &mut g.names)?;
@@ -475,13 +518,16 @@ pub(super) fn build(path: &Path, opts: &Options) -> Result<NonlinearAircraft<Jsb
     }
     let mut g = Gathered::default();
 
-    let m = metrics(&ctx, ctx.need(top, "metrics")?)?;
+    let here = std::slice::from_ref(&dir);
+    let m = one_of_include(&ctx, ctx.need(top, "metrics")?, here, metrics)?;
     g.held.extend(m.props.iter().cloned());
     let prop = match ctx.child(top, "propulsion") {
-        Some(n) => propulsion(&ctx, n, &engine_dirs)?,
+        Some(n) => one_of_include(&ctx, n, here, |c, n| propulsion(c, n, &engine_dirs))?,
         None => Propulsion::default(),
     };
-    let mb = mass_balance(&ctx, ctx.need(top, "mass_balance")?, &prop.tanks)?;
+    let mb = one_of_include(&ctx, ctx.need(top, "mass_balance")?, here, |c, n| {
+        mass_balance(c, n, &prop.tanks)
+    })?;
     g.held.push(("inertia/weight-lbs".into(), mb.weight));
     g.held.push((
         "inertia/mass-slugs".into(),

@@ -162,17 +162,22 @@ pub fn mass_balance(ctx: &Ctx, node: Node, tanks: &[PointMass]) -> Result<MassBa
         get("ixz", "SLUG*FT2")?,
         get("iyz", "SLUG*FT2")?,
     );
-    let empty = ctx
-        .child(node, "emptywt")
-        .ok_or_else(|| ctx.err(node, "missing element <emptywt>"))
-        .and_then(|c| native(ctx, c, "LBS"))?;
-    if empty <= 0.0 {
-        return Err(ctx.err(node, format!("<emptywt> must be positive, got {empty} lbs")));
+    // FGMassBalance: no <emptywt> is an empty weight of 0 (the point
+    // masses and tanks then make the whole mass)
+    let empty = match ctx.child(node, "emptywt") {
+        Some(c) => native(ctx, c, "LBS")?,
+        None => 0.0,
+    };
+    if empty < 0.0 {
+        return Err(ctx.err(node, format!("<emptywt> must not be negative, got {empty} lbs")));
     }
-    let cg_node = elements(node)
+    // the empty CG; FGMassBalance's default is the origin
+    let cg_empty = match elements(node)
         .find(|c| c.tag_name().name() == "location" && c.attribute("name") == Some("CG"))
-        .ok_or_else(|| ctx.err(node, "missing element <location name=\"CG\">"))?;
-    let cg_empty = location_in(ctx, cg_node)?;
+    {
+        Some(c) => location_in(ctx, c)?,
+        None => Vector3::zeros(),
+    };
     // FGMassBalance: negated_crossproduct_inertia (default true) means the
     // file's products enter J with a minus sign
     let neg = node
@@ -215,7 +220,16 @@ pub fn mass_balance(ctx: &Ctx, node: Node, tanks: &[PointMass]) -> Result<MassBa
         });
     }
     masses.extend(tanks.iter().cloned());
+    if let Some(p) = masses.iter().find(|p| p.weight < 0.0) {
+        return Err(ctx.err(node, format!("a point mass or tank weighs {} lbs, below zero", p.weight)));
+    }
     let weight = empty + masses.iter().map(|p| p.weight).sum::<f64>();
+    if weight <= 0.0 {
+        return Err(ctx.err(
+            node,
+            "the aircraft has no mass: <emptywt>, the point masses and the tanks' contents sum to 0 lbs",
+        ));
+    }
     let mut moment = cg_empty * empty;
     for p in &masses {
         moment += p.location * p.weight;
