@@ -18,7 +18,11 @@
 //! * then each component's `<clipto>`, and its output written to
 //!   `fcs/NAME` and to every `<output>`.
 //!
-//! `integrator` and `pid` have no steady state as a map of their input:
+//! * `pid` without integral gain (`ki` absent or 0): `kp` times the input,
+//!   plus `kd` times `<pvdot>` if given (the derivative of a steady input
+//!   is 0).
+//!
+//! `integrator` and `pid` with `ki` have no steady state as a map of their input:
 //! they load, and are an error naming the component only if the
 //! aerodynamics or the engines depend on them (hold the property they
 //! feed with `--set` to cut them out).
@@ -258,7 +262,19 @@ fn component(ctx: &Ctx, node: Node, names: &mut Names, out: &mut Section) -> Res
             }
             times(Expr::Const(c3 / c6), i)
         }
-        "integrator" | "pid" => {
+        "pid"
+            if !matches!(
+                param_child(ctx, node, "ki", Some(0.0), names)?,
+                Some(Expr::Const(k)) if k == 0.0
+            ) =>
+        {
+            unsupported = Some(format!(
+                "the pid `{cname}` integrates (ki is not 0): it has no steady state as a map of its input (hold the property it feeds with --set to cut it out)"
+            ));
+            Expr::Const(0.0)
+        }
+        "pid" => pid(ctx, node, names)?,
+        "integrator" => {
             unsupported = Some(format!(
                 "the {kind} `{cname}` has no steady state as a map of its input (hold the property it feeds with --set to cut it out)"
             ));
@@ -317,6 +333,24 @@ fn component(ctx: &Ctx, node: Node, names: &mut Names, out: &mut Section) -> Res
     Ok(())
 }
 
+/// A `pid` without integral gain (FGPID) at steady state: `kp input +
+/// kd pvdot`, or `kp (input + kd pvdot)` for `type="standard"`; without
+/// `<pvdot>` the derivative of a steady input is 0.
+fn pid(ctx: &Ctx, node: Node, names: &mut Names) -> Result<Expr, Error> {
+    let i = one_input(ctx, node, names)?;
+    let kp = param_child(ctx, node, "kp", Some(0.0), names)?.unwrap_or(Expr::Const(0.0));
+    let kd = param_child(ctx, node, "kd", Some(0.0), names)?.unwrap_or(Expr::Const(0.0));
+    let d = match ctx.child(node, "pvdot") {
+        Some(c) => times(kd, parameter(ctx, c, &ctx.text(c), names)?),
+        None => Expr::Const(0.0),
+    };
+    Ok(if node.attribute("type") == Some("standard") {
+        times(kp, Expr::Sum(vec![i, d]))
+    } else {
+        Expr::Sum(vec![times(kp, i), d])
+    })
+}
+
 /// `aerosurface_scale` (FGGain): the input mapped from the domain
 /// `[in_min, in_max]` (default `[-1, 1]`) to the range `[out_min, out_max]`,
 /// zero-centered by default (each sign by its own half), times `gain`.
@@ -339,19 +373,20 @@ fn aerosurface_scale(ctx: &Ctx, node: Node, names: &mut Names) -> Result<Expr, E
         None => true,
     };
     let mapped = if zero_centered {
+        // JSBSim: 0 at an input of exactly 0, else each side by its own
+        // half. Both halves are 0 at 0, so the value there is the same
+        // without that case; leaving it out gives the derivative at 0 from
+        // the positive side instead of 0 (with which a trim started at 0
+        // would see no control power)
         Expr::IfThen(
-            bx(Expr::Compare(Cmp::Eq, bx(i.clone()), bx(Expr::Const(0.0)))),
-            bx(Expr::Const(0.0)),
-            bx(Expr::IfThen(
-                bx(Expr::Compare(Cmp::Gt, bx(i.clone()), bx(Expr::Const(0.0)))),
-                bx(times(
-                    Expr::Quotient(bx(i.clone()), bx(Expr::Const(in_max))),
-                    Expr::Const(out_max),
-                )),
-                bx(times(
-                    Expr::Quotient(bx(i), bx(Expr::Const(in_min))),
-                    Expr::Const(out_min),
-                )),
+            bx(Expr::Compare(Cmp::Ge, bx(i.clone()), bx(Expr::Const(0.0)))),
+            bx(times(
+                Expr::Quotient(bx(i.clone()), bx(Expr::Const(in_max))),
+                Expr::Const(out_max),
+            )),
+            bx(times(
+                Expr::Quotient(bx(i), bx(Expr::Const(in_min))),
+                Expr::Const(out_min),
             )),
         )
     } else {
