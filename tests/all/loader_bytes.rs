@@ -591,11 +591,26 @@ const JSBSIM_KNOWN: [(&str, &str); 8] = [
     ("rich: number 6 (`11`) replaced by `1e308`", "unit overflow"),
     // breakpoints a subnormal apart: the interpolation's 1 / (x1 - x0) is
     // inf (aero::jsbsim::table::interp): finding_subnormal_breakpoint_gap.xml
-    ("mini: number 37 (`0.3`) replaced by `1e-320`", "subnormal gap"),
-    ("rich: number 76 (`0.3`) replaced by `1e-320`", "subnormal gap"),
-    ("rich: number 85 (`0.5`) replaced by `1e-320`", "subnormal gap"),
-    ("rich: number 92 (`30`) replaced by `1e-320`", "subnormal gap"),
-    ("rich: number 94 (`0.5`) replaced by `1e-320`", "subnormal gap"),
+    (
+        "mini: number 37 (`0.3`) replaced by `1e-320`",
+        "subnormal gap",
+    ),
+    (
+        "rich: number 76 (`0.3`) replaced by `1e-320`",
+        "subnormal gap",
+    ),
+    (
+        "rich: number 85 (`0.5`) replaced by `1e-320`",
+        "subnormal gap",
+    ),
+    (
+        "rich: number 92 (`30`) replaced by `1e-320`",
+        "subnormal gap",
+    ),
+    (
+        "rich: number 94 (`0.5`) replaced by `1e-320`",
+        "subnormal gap",
+    ),
     (
         "mini: the lift table's `0.3   1.5` made `1e-320   1.5`",
         "subnormal gap",
@@ -711,7 +726,11 @@ fn jsbsim_findings_are_fixed() {
     let mut broken = Vec::new();
     for e in std::fs::read_dir(&root).expect("fuzz/seeds/jsbsim_aircraft") {
         let path = e.expect("entry").path();
-        let name = path.file_name().expect("name").to_string_lossy().into_owned();
+        let name = path
+            .file_name()
+            .expect("name")
+            .to_string_lossy()
+            .into_owned();
         if name.starts_with("finding_") {
             if let Err(msg) = dir.check("seed", &std::fs::read(&path).expect("readable")) {
                 broken.push(format!("{name}: {msg}"));
