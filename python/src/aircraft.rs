@@ -502,8 +502,8 @@ impl Aircraft {
 /// folder holding aircraft/, engine/ and systems/), as `--jsbsim-root`
 /// (default: found from the file's place). Either given for another kind
 /// of file is an InputError naming it. Errors: FileError naming the file,
-/// the key or element and the line (a property of `set` that the aircraft
-/// does not have is named).
+/// the key or element and the line; a property of `set` that no part of the
+/// aircraft reads or writes is an InvalidParameterError naming it.
 #[pyfunction]
 #[pyo3(signature = (path, set = None, jsbsim_root = None))]
 pub fn load(
