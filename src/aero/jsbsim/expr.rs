@@ -115,7 +115,7 @@ pub enum Expr {
     /// `clip(x, lo, hi)`: `x` clipped to `[lo, hi]` (a component's
     /// `<clipto>`).
     Clip(Box<Expr>, Box<Expr>, Box<Expr>),
-    /// An interpolation table of 1 to 3 dimensions.
+    /// An interpolation table of one dimension or more.
     Table(Box<Table>),
 }
 

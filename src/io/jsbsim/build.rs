@@ -516,6 +516,12 @@ pub(super) fn build(path: &Path, opts: &Options) -> Result<NonlinearAircraft<Jsb
         system_dirs.push(r.join("systems"));
         engine_dirs.push(r.join("engine"));
     }
+    if let Some(b) = ctx.child(top, "buoyant_forces") {
+        return Err(ctx.err(
+            b,
+            "unsupported element <buoyant_forces>: gas cells (their lift, and the gas's mass and inertia) are not modelled",
+        ));
+    }
     let mut g = Gathered::default();
 
     let here = std::slice::from_ref(&dir);
@@ -826,6 +832,117 @@ struct Resolved {
     map: HashMap<PropId, PropId>,
 }
 
+/// The constants of a model, for folding the conditions of switches and
+/// `ifthen`s whose properties are all constant (an autopilot's engage
+/// switch held at 0, a configuration property): the branch not taken is
+/// then not on the path, nor is what only it reads (a PID of the
+/// disengaged autopilot).
+struct Konst<'a> {
+    g: &'a Gathered,
+    set: &'a HashMap<String, f64>,
+    held: &'a HashMap<String, f64>,
+    last: &'a HashMap<String, usize>,
+    /// Known values (`None`: not a constant, or being computed).
+    memo: &'a mut HashMap<PropId, Option<f64>>,
+}
+
+impl Konst<'_> {
+    /// The value of `id` if its source is a constant: held by `--set`,
+    /// declared or JSBSim's default and written by nothing, or written by a
+    /// definition that folds to a number.
+    fn value(&mut self, id: PropId) -> Option<f64> {
+        if let Some(v) = self.memo.get(&id) {
+            return *v;
+        }
+        self.memo.insert(id, None);
+        let name = &self.g.names.names[id.index()];
+        let v = if let Some(v) = self.set.get(name) {
+            Some(*v)
+        } else if control_index(name).is_some() || Builtin::from_name(name).is_some() {
+            None
+        } else if let Some(i) = self.last.get(name) {
+            let d = &self.g.defs[*i];
+            if d.unsupported.is_some() {
+                None
+            } else {
+                let e = self.fold(&d.expr);
+                self.eval(&e)
+            }
+        } else if let Some(v) = self.held.get(name) {
+            Some(*v)
+        } else {
+            jsbsim_default(name)
+        };
+        self.memo.insert(id, v);
+        v
+    }
+
+    /// The value of `e` when every property it reads is a constant.
+    fn eval(&mut self, e: &Expr) -> Option<f64> {
+        if let Expr::Const(c) = e {
+            return Some(*c);
+        }
+        let mut reads = Vec::new();
+        e.reads(&mut reads);
+        let mut vals = vec![f64::NAN; self.g.names.names.len()];
+        for r in reads {
+            vals[r.index()] = self.value(r)?;
+        }
+        let v = e.eval::<f64>(&vals);
+        v.is_finite().then_some(v)
+    }
+
+    /// `e` with every `ifthen` and `switch` of constant condition replaced
+    /// by its branch taken.
+    fn fold(&mut self, e: &Expr) -> Expr {
+        let mut f = |x: &Expr| Box::new(self.fold(x));
+        match e {
+            Expr::IfThen(c, a, b) => {
+                let c = self.fold(c);
+                match self.eval(&c) {
+                    Some(v) if v != 0.0 => self.fold(a),
+                    Some(_) => self.fold(b),
+                    None => {
+                        Expr::IfThen(Box::new(c), Box::new(self.fold(a)), Box::new(self.fold(b)))
+                    }
+                }
+            }
+            Expr::Switch(i, arms) => {
+                let i = self.fold(i);
+                let arms: Vec<Expr> = arms.iter().map(|a| self.fold(a)).collect();
+                match self.eval(&i) {
+                    Some(v) if !arms.is_empty() => {
+                        let k = if v < 0.0 {
+                            0
+                        } else {
+                            (v.round() as usize).min(arms.len() - 1)
+                        };
+                        arms[k].clone()
+                    }
+                    _ => Expr::Switch(Box::new(i), arms),
+                }
+            }
+            Expr::Neg(a) => Expr::Neg(f(a)),
+            Expr::Quotient(a, b) => Expr::Quotient(f(a), f(b)),
+            Expr::Pow(a, b) => Expr::Pow(f(a), f(b)),
+            Expr::Atan2(a, b) => Expr::Atan2(f(a), f(b)),
+            Expr::Mod(a, b) => Expr::Mod(f(a), f(b)),
+            Expr::Unary(u, a) => Expr::Unary(*u, f(a)),
+            Expr::Compare(op, a, b) => Expr::Compare(*op, f(a), f(b)),
+            Expr::Clip(x, lo, hi) => Expr::Clip(f(x), f(lo), f(hi)),
+            Expr::Sum(v) => Expr::Sum(v.iter().map(|x| self.fold(x)).collect()),
+            Expr::Product(v) => Expr::Product(v.iter().map(|x| self.fold(x)).collect()),
+            Expr::Difference(v) => Expr::Difference(v.iter().map(|x| self.fold(x)).collect()),
+            Expr::Min(v) => Expr::Min(v.iter().map(|x| self.fold(x)).collect()),
+            Expr::Max(v) => Expr::Max(v.iter().map(|x| self.fold(x)).collect()),
+            Expr::Avg(v) => Expr::Avg(v.iter().map(|x| self.fold(x)).collect()),
+            Expr::And(v) => Expr::And(v.iter().map(|x| self.fold(x)).collect()),
+            Expr::Or(v) => Expr::Or(v.iter().map(|x| self.fold(x)).collect()),
+            Expr::Const(_) | Expr::Prop(_) | Expr::Table(_) => e.clone(),
+        }
+    }
+}
+
 /// The source of each property reached from `roots`, and the program in
 /// dependency order.
 fn resolve(g: &mut Gathered, opts: &Options, roots: &[&Expr]) -> Result<Resolved> {
@@ -859,8 +976,9 @@ fn resolve(g: &mut Gathered, opts: &Options, roots: &[&Expr]) -> Result<Resolved
         Fixed(PropSource),
         Def(Expr, Option<String>, Place),
     }
+    let mut memo: HashMap<PropId, Option<f64>> = HashMap::new();
     // the source of an interned id; may intern more (aliases)
-    let source_of = |g: &mut Gathered, id: PropId| -> Result<Src> {
+    let mut source_of = |g: &mut Gathered, id: PropId| -> Result<Src> {
         let name = g.names.names[id.index()].clone();
         if let Some(v) = set.get(&name) {
             return Ok(Src::Fixed(PropSource::Held(*v)));
@@ -878,8 +996,15 @@ fn resolve(g: &mut Gathered, opts: &Options, roots: &[&Expr]) -> Result<Resolved
         }
         if let Some(i) = last.get(&name) {
             let d = &g.defs[*i];
+            let mut k = Konst {
+                g,
+                set: &set,
+                held: &held,
+                last: &last,
+                memo: &mut memo,
+            };
             return Ok(Src::Def(
-                d.expr.clone(),
+                k.fold(&d.expr),
                 d.unsupported.clone(),
                 d.place.clone(),
             ));
@@ -939,12 +1064,12 @@ fn resolve(g: &mut Gathered, opts: &Options, roots: &[&Expr]) -> Result<Resolved
         if marks.contains_key(&start) {
             continue;
         }
-        let push = |g: &mut Gathered,
-                    id: PropId,
-                    marks: &mut HashMap<PropId, Mark>,
-                    sources: &mut HashMap<PropId, PropSource>,
-                    exprs: &mut HashMap<PropId, Expr>,
-                    stack: &mut Vec<(PropId, Vec<PropId>)>|
+        let mut push = |g: &mut Gathered,
+                        id: PropId,
+                        marks: &mut HashMap<PropId, Mark>,
+                        sources: &mut HashMap<PropId, PropSource>,
+                        exprs: &mut HashMap<PropId, Expr>,
+                        stack: &mut Vec<(PropId, Vec<PropId>)>|
          -> Result<()> {
             match source_of(g, id)? {
                 Src::Fixed(s) => {
