@@ -169,7 +169,10 @@ pub fn mass_balance(ctx: &Ctx, node: Node, tanks: &[PointMass]) -> Result<MassBa
         None => 0.0,
     };
     if empty < 0.0 {
-        return Err(ctx.err(node, format!("<emptywt> must not be negative, got {empty} lbs")));
+        return Err(ctx.err(
+            node,
+            format!("<emptywt> must not be negative, got {empty} lbs"),
+        ));
     }
     // the empty CG; FGMassBalance's default is the origin
     let cg_empty = match elements(node)
@@ -221,7 +224,10 @@ pub fn mass_balance(ctx: &Ctx, node: Node, tanks: &[PointMass]) -> Result<MassBa
     }
     masses.extend(tanks.iter().cloned());
     if let Some(p) = masses.iter().find(|p| p.weight < 0.0) {
-        return Err(ctx.err(node, format!("a point mass or tank weighs {} lbs, below zero", p.weight)));
+        return Err(ctx.err(
+            node,
+            format!("a point mass or tank weighs {} lbs, below zero", p.weight),
+        ));
     }
     let weight = empty + masses.iter().map(|p| p.weight).sum::<f64>();
     if weight <= 0.0 {
