@@ -586,7 +586,8 @@ fn jsbsim_cases() -> Vec<(String, Vec<u8>)> {
 /// empty this list and rename the seeds `regression_*.xml`).
 const JSBSIM_KNOWN: [(&str, &str); 8] = [
     // a finite number times its unit's factor overflows to inf and is kept
-    // (io::jsbsim::mass::native): finding_unit_overflow.xml
+    // (io::jsbsim::mass::native, and location_in: finding_unit_overflow.xml,
+    // finding_location_overflow.xml)
     ("rich: number 5 (`16`) replaced by `1e308`", "unit overflow"),
     ("rich: number 6 (`11`) replaced by `1e308`", "unit overflow"),
     // breakpoints a subnormal apart: the interpolation's 1 / (x1 - x0) is
