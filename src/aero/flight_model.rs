@@ -124,6 +124,12 @@ impl ModelChecks for FlightModel {
             FlightModel::Jsbsim(j) => j.start_controls(),
         }
     }
+    fn untraceable(&self) -> Option<String> {
+        match self {
+            FlightModel::BuildUp(b) => b.untraceable(),
+            FlightModel::Jsbsim(j) => j.untraceable(),
+        }
+    }
 }
 
 impl From<NonlinearAircraft<BuildUp>> for NonlinearAircraft<FlightModel> {

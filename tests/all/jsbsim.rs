@@ -237,3 +237,107 @@ fn bad_files_are_typed_errors_naming_file_line_and_element() {
         &["emptywt"],
     );
 }
+
+/// The mini aircraft with an algebraic loop in its flight controls: the
+/// elevator's gain scheduled on the elevator's own position, `x = 0.4 c
+/// (0.3 + 0.2 x)` (the table is linear on [-1, 1]), whose steady state is
+/// `x = 0.12 c / (1 - 0.08 c)` by hand.
+const LOOP_FCS: &str = r#"<?xml version="1.0"?>
+<flight_control name="FCS">
+  <channel name="Pitch">
+    <scheduled_gain name="Loop Gain">
+      <input>fcs/elevator-cmd-norm</input>
+      <table>
+        <independentVar>fcs/elevator-pos-rad</independentVar>
+        <tableData>
+          -1.0  0.1
+           1.0  0.5
+        </tableData>
+      </table>
+      <gain>0.4</gain>
+    </scheduled_gain>
+    <lag_filter name="Elevator Filter">
+      <input>fcs/loop-gain</input>
+      <c1>20</c1>
+      <output>fcs/elevator-pos-rad</output>
+    </lag_filter>
+  </channel>
+</flight_control>
+"#;
+
+#[test]
+fn an_algebraic_loop_is_solved_with_exact_derivatives() {
+    use num_dual::{Dual2_64, Dual64};
+    let dir = tempdir();
+    let d = dir.join("aircraft/looped");
+    std::fs::create_dir_all(d.join("Systems")).expect("mkdir");
+    std::fs::create_dir_all(d.join("Engines")).expect("mkdir");
+    let src = "tests/data/jsbsim/aircraft/mini";
+    for f in ["Engines/jet.xml", "Engines/direct.xml"] {
+        std::fs::copy(format!("{src}/{f}"), d.join(f)).expect("copy");
+    }
+    std::fs::write(d.join("Systems/fcs.xml"), LOOP_FCS).expect("write");
+    let path = d.join("looped.xml");
+    std::fs::copy(MINI, &path).expect("copy");
+    let ac = flightlin::io::jsbsim::load(&path).expect("load");
+    let x_id = ac
+        .aero
+        .table
+        .find("fcs/elevator-pos-rad")
+        .expect("the elevator is read");
+    let c = 0.5_f64;
+    // the value, and its first and second derivatives in the command
+    let hand = |c: f64| 0.12 * c / (1.0 - 0.08 * c);
+    let d1 = 0.12 / (1.0 - 0.08 * c).powi(2);
+    let d2 = 2.0 * 0.12 * 0.08 / (1.0 - 0.08 * c).powi(3);
+    let air = |cmd| {
+        AirData::new(
+            Vector3::new(Dual2_64::from(50.0), 0.0.into(), 5.0.into()),
+            Vector3::zeros(),
+            Vector3::zeros(),
+            SVector::from([1000.0.into(), cmd, 0.0.into(), 0.0.into()]),
+            Ambient::at(0.0.into(), 1.2.into(), 340.0.into()),
+        )
+    };
+    let v2 = ac.aero.properties(&air(Dual2_64::from(c).derivative()))[x_id.index()];
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-13 * b.abs().max(1.0);
+    assert!(close(v2.re, hand(c)), "{} vs {}", v2.re, hand(c));
+    assert!(close(v2.v1, d1), "{} vs {d1}", v2.v1);
+    assert!(close(v2.v2, d2), "{} vs {d2}", v2.v2);
+    // first derivatives of the whole model against central differences
+    let air1 = |cmd: Dual64| {
+        AirData::new(
+            Vector3::new(Dual64::from(50.0), 0.0.into(), 5.0.into()),
+            Vector3::zeros(),
+            Vector3::zeros(),
+            SVector::from([1000.0.into(), cmd, 0.0.into(), 0.0.into()]),
+            Ambient::at(0.0.into(), 1.2.into(), 340.0.into()),
+        )
+    };
+    let m = |cmd: Dual64| {
+        let a = air1(cmd);
+        let vals = ac.aero.properties(&a);
+        ac.aero.split_actions(&a, &vals)[0].moment.y
+    };
+    let exact = m(Dual64::from(c).derivative()).eps;
+    let h = 1e-5;
+    let fd = (m(Dual64::from(c + h)).re - m(Dual64::from(c - h)).re) / (2.0 * h);
+    assert!((exact - fd).abs() <= 1e-6 * exact.abs(), "{exact} vs {fd}");
+    // the model trims; generated code refuses it, naming the loop
+    let p = path.to_str().expect("utf8");
+    let out = flightlin(&["trim", p, "--speed", "60"], "");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let out = flightlin(&["codegen", p, "--lang", "c"], "");
+    assert_eq!(out.status.code(), Some(2));
+    assert!(out.stdout.is_empty());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("algebraic loop") && err.contains("fcs/elevator-pos-rad"),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(dir);
+}

@@ -9,7 +9,10 @@ Random states (wide alpha, beta, rates, commands; engines off) go to
 JSBSim's own density and speed of sound at each altitude. The aerodynamic
 force and moment about the CG must agree to `tol`, relative to each
 vector's norm (floored at 1e-6 of qbar S and qbar S cbar, for the states
-where the vector nearly vanishes). Prints one JSON summary line; exit
+where the vector nearly vanishes). States where JSBSim's repeated
+evaluation does not settle (a flight-control loop that its iteration does
+not converge) have no steady state to compare with: they are counted and
+left out, at most a fraction of them (--max-unsettled, 0.1). Prints one JSON summary line; exit
 status 1 when a state differs by more than `tol`, 2 on a harness failure.
 """
 import argparse
@@ -56,6 +59,8 @@ def main():
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--tol", type=float, default=1e-9)
     ap.add_argument("--flightlin", default=os.path.join(HERE, "..", "..", "target", "release", "flightlin"))
+    ap.add_argument("--max-unsettled", type=float, default=0.1,
+                    help="the largest fraction of states JSBSim may leave unsettled")
     ap.add_argument("--set", action="append", default=[], help="PROPERTY=VALUE held in both")
     args = ap.parse_args()
     import jsbsim
@@ -95,9 +100,19 @@ def main():
     worst = {"force": 0.0, "moment": 0.0}
     where = {}
     unsettled = 0
+    nonfinite = 0
     for i, (st, r, o) in enumerate(zip(sts, refs, outs)):
         if not r.get("settled", False):
+            # JSBSim's repeated evaluation did not reach a steady state (a
+            # flight-control loop that does not converge by iteration):
+            # there is no steady value to compare with
             unsettled += 1
+            continue
+        if any(x is None for x in o["aero_force"] + o["aero_moment"]):
+            nonfinite += 1
+            worst["force"] = math.inf
+            where["force"] = {"index": i, "state": st, "flightlin": o["aero_force"], "jsbsim": r["aero_force"]}
+            continue
         p = r["properties"]
         qs = p["aero/qbar-psf"] * LBF / FT**2 * o.get("_s", 1.0)
         for key, kind in (("aero_force", "force"), ("aero_moment", "moment")):
@@ -108,9 +123,11 @@ def main():
             if err > worst[kind]:
                 worst[kind] = err
                 where[kind] = {"index": i, "state": st, "flightlin": a, "jsbsim": b}
-    ok = max(worst.values()) <= args.tol
+    # at most a fraction of the states may be without JSBSim's steady state
+    ok = max(worst.values()) <= args.tol and unsettled <= args.max_unsettled * len(outs)
     summary = {"aircraft": args.aircraft, "states": len(outs), "max_rel_force": worst["force"],
-               "max_rel_moment": worst["moment"], "unsettled": unsettled, "ok": ok}
+               "max_rel_moment": worst["moment"], "unsettled": unsettled,
+               "nonfinite": nonfinite, "ok": ok}
     if not ok:
         summary["worst"] = where
     print(json.dumps(summary))

@@ -72,6 +72,14 @@ pub trait ModelChecks {
         None
     }
 
+    /// Why the model's values cannot be traced symbolically (for generated
+    /// code), if so: a step solved numerically or rounded inside the
+    /// model, whose traced value would hold only at the trace's sample
+    /// point. None by default.
+    fn untraceable(&self) -> Option<String> {
+        None
+    }
+
     /// The controls `(dT, de, da, dr)` a trim starts from when the caller
     /// gives no start, for a model whose inputs are not the bench start's
     /// (a throttle of 0.5, surfaces at 0): a thrust in newtons, say. None

@@ -158,6 +158,54 @@ pub fn clip<D: Scalar>(x: D, lo: D, hi: D) -> D {
 }
 
 impl Expr {
+    /// Whether the expression rounds a value (`floor`, `ceil`, `integer`,
+    /// `mod`): evaluated on its value, a constant to the symbolic tracer.
+    pub fn rounds(&self) -> bool {
+        let mut found = false;
+        self.visit(&mut |e| {
+            found |= matches!(
+                e,
+                Expr::Mod(..) | Expr::Unary(Unary::Floor | Unary::Ceil | Unary::Integer, _)
+            )
+        });
+        found
+    }
+
+    /// Call `f` on this expression and every one inside it.
+    fn visit(&self, f: &mut impl FnMut(&Expr)) {
+        f(self);
+        match self {
+            Expr::Const(_) | Expr::Prop(_) => {}
+            Expr::Neg(a) | Expr::Unary(_, a) => a.visit(f),
+            Expr::Quotient(a, b)
+            | Expr::Pow(a, b)
+            | Expr::Atan2(a, b)
+            | Expr::Mod(a, b)
+            | Expr::Compare(_, a, b) => {
+                a.visit(f);
+                b.visit(f);
+            }
+            Expr::IfThen(a, b, c) | Expr::Clip(a, b, c) => {
+                a.visit(f);
+                b.visit(f);
+                c.visit(f);
+            }
+            Expr::Sum(v)
+            | Expr::Product(v)
+            | Expr::Difference(v)
+            | Expr::Min(v)
+            | Expr::Max(v)
+            | Expr::Avg(v)
+            | Expr::And(v)
+            | Expr::Or(v) => v.iter().for_each(|x| x.visit(f)),
+            Expr::Switch(i, v) => {
+                i.visit(f);
+                v.iter().for_each(|x| x.visit(f));
+            }
+            Expr::Table(t) => t.args.iter().for_each(|x| x.visit(f)),
+        }
+    }
+
     /// The value of the expression, given the values of every property
     /// (indexed by [`PropId`]).
     pub fn eval<D: Scalar>(&self, vals: &[D]) -> D {

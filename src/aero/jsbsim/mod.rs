@@ -167,6 +167,102 @@ pub struct JsbsimModel {
     /// The thrust (N per engine) a trim starts from: a tenth of the weight
     /// shared by the engines, 0 without engines.
     pub start_thrust: f64,
+    /// The algebraic loops of the flight controls (a gain scheduled on the
+    /// surface it drives), each solved at its steady state, in program
+    /// order.
+    pub loops: Vec<Loop>,
+}
+
+/// An algebraic loop of the flight controls: a stretch of the program
+/// that computes `target` from `var`, the value of `target` read where
+/// it is not yet computed (JSBSim reads the previous step's value there).
+/// Its steady state is the fixed point `target = var`, which JSBSim's
+/// repeated evaluation reaches when it converges.
+///
+/// The fixed point is found as JSBSim finds it, by the iteration `x <-
+/// f(x)` from JSBSim's initial value, and where that does not converge by
+/// Newton's method from its last iterate (a dual number in `var` for the
+/// slope); the
+/// derivatives then come from three steps of the implicit-function
+/// correction `x <- x + (f(x) - x) / (1 - f'(x*))` in the scalar (each
+/// step makes one more order of derivatives exact: first to third).
+/// The loop's value is a numerical solution, which the symbolic tracer
+/// cannot follow: generated code and formulas refuse such a model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Loop {
+    /// The property that stands for the target's value in the loop.
+    pub var: PropId,
+    /// The property the loop computes.
+    pub target: PropId,
+    /// The first program step of the loop.
+    pub start: usize,
+    /// The last program step of the loop (the one that computes `target`).
+    pub end: usize,
+    /// Where Newton's method starts: JSBSim's initial value of the target.
+    pub initial: f64,
+    /// The loop's properties, for messages (`a -> b -> a`).
+    pub path: String,
+}
+
+/// The most iterations of a loop: half by JSBSim's iteration, then
+/// Newton's.
+const LOOP_ITERATIONS: usize = 400;
+
+impl JsbsimModel {
+    /// Solve the loop `lp` at its steady state, with `vals` holding every
+    /// property the loop reads from outside; writes the loop's properties.
+    /// A loop without a fixed point from its start leaves them NaN.
+    fn solve_loop<D: Scalar>(&self, lp: &Loop, vals: &mut [D]) {
+        use num_dual::Dual64;
+        let body = &self.program[lp.start..=lp.end];
+        let mut re: Vec<Dual64> = vals.iter().map(|v| Dual64::from_re(v.re())).collect();
+        let (mut x, mut slope, mut ok) = (lp.initial, 0.0, false);
+        // JSBSim's own iteration `x <- f(x)` first (its fixed point where
+        // that converges, which is the steady state JSBSim reaches), then
+        // Newton's method from where it stopped
+        for it in 0..LOOP_ITERATIONS {
+            re[lp.var.index()] = Dual64::new(x, 1.0);
+            for (id, e) in body {
+                re[id.index()] = e.eval(&re);
+            }
+            let f = re[lp.target.index()];
+            let r = f.re - x;
+            slope = f.eps;
+            if !r.is_finite() {
+                break;
+            }
+            if r.abs() <= 1e-15 * (1.0 + x.abs()) {
+                ok = true;
+                break;
+            }
+            let d = slope - 1.0;
+            x = if it < LOOP_ITERATIONS / 2 || d.abs() <= 1e-9 {
+                f.re
+            } else {
+                x - r / d
+            };
+        }
+        if !ok || !(slope - 1.0).is_normal() {
+            for (id, _) in body {
+                vals[id.index()] = lift(f64::NAN);
+            }
+            vals[lp.var.index()] = lift(f64::NAN);
+            return;
+        }
+        let k = 1.0 / (1.0 - slope);
+        let mut xd = lift::<D>(x);
+        for _ in 0..3 {
+            vals[lp.var.index()] = xd;
+            for (id, e) in body {
+                vals[id.index()] = e.eval(vals);
+            }
+            xd = xd + (vals[lp.target.index()] - xd) * k;
+        }
+        vals[lp.var.index()] = xd;
+        for (id, e) in body {
+            vals[id.index()] = e.eval(vals);
+        }
+    }
 }
 
 impl JsbsimModel {
@@ -194,9 +290,25 @@ impl JsbsimModel {
                 Source::Derived(_) => lift(0.0),
             });
         }
-        for (id, e) in &self.program {
+        if self.loops.is_empty() {
+            for (id, e) in &self.program {
+                let v = e.eval(&vals);
+                vals[id.index()] = v;
+            }
+            return vals;
+        }
+        let (mut i, mut next) = (0, 0);
+        while i < self.program.len() {
+            if let Some(lp) = self.loops.get(next).filter(|l| l.start == i) {
+                self.solve_loop(lp, &mut vals);
+                i = lp.end + 1;
+                next += 1;
+                continue;
+            }
+            let (id, e) = &self.program[i];
             let v = e.eval(&vals);
             vals[id.index()] = v;
+            i += 1;
         }
         vals
     }
@@ -288,6 +400,26 @@ impl AeroModel for JsbsimModel {
 }
 
 impl ModelChecks for JsbsimModel {
+    fn untraceable(&self) -> Option<String> {
+        if let Some(lp) = self.loops.first() {
+            return Some(format!(
+                "the flight controls have an algebraic loop ({}), solved numerically at each evaluation",
+                lp.path
+            ));
+        }
+        let rounded = self
+            .program
+            .iter()
+            .find(|(_, e)| e.rounds())
+            .map(|(id, _)| id);
+        rounded.map(|id| {
+            format!(
+                "`{}` rounds a value (floor, ceil, integer or mod), which a trace holds only at its sample point",
+                self.table.props[id.index()].name
+            )
+        })
+    }
+
     fn check_airspeed(&self, airspeed: f64) -> Result<()> {
         if !(airspeed.is_finite() && airspeed > catalogue::MIN_AIRSPEED) {
             return Err(Error::OutOfRange {

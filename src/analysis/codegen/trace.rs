@@ -279,6 +279,12 @@ pub fn trace_aircraft<A: AeroModel + ModelChecks>(
     aero: &A,
 ) -> Result<TracedModel> {
     mass.validate()?;
+    if let Some(why) = aero.untraceable() {
+        return Err(Error::InvalidParameter {
+            field: "codegen".into(),
+            reason: format!("the aircraft's model cannot be traced: {why}"),
+        });
+    }
     if !(g.is_finite() && g > 0.0) {
         return Err(Error::InvalidParameter {
             field: "g".into(),

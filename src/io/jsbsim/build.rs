@@ -25,8 +25,8 @@ use crate::aero::flight_model::JSBSIM_INPUTS;
 use crate::aero::jsbsim::catalogue::Builtin;
 use crate::aero::jsbsim::expr::{Expr, PropId, Unary};
 use crate::aero::jsbsim::{
-    ForceAxes, JsbsimModel, MomentAxes, Property, PropertyTable, Source as PropSource, Thruster,
-    FT, LBF, SLUG,
+    ForceAxes, JsbsimModel, Loop, MomentAxes, Property, PropertyTable, Source as PropSource,
+    Thruster, FT, LBF, SLUG,
 };
 use crate::aero::stability_derivatives::Geometry;
 use crate::error::{Error, Result};
@@ -741,6 +741,7 @@ pub(super) fn build(path: &Path, opts: &Options) -> Result<NonlinearAircraft<Jsb
     let jsb = JsbsimModel {
         table: resolved.table,
         program: resolved.program,
+        loops: resolved.loops,
         force_axes,
         moment_axes,
         force: force.each_ref().map(remap),
@@ -829,6 +830,7 @@ pub(super) fn build(path: &Path, opts: &Options) -> Result<NonlinearAircraft<Jsb
 struct Resolved {
     table: PropertyTable,
     program: Vec<(PropId, Expr)>,
+    loops: Vec<Loop>,
     map: HashMap<PropId, PropId>,
 }
 
@@ -1054,6 +1056,12 @@ fn resolve(g: &mut Gathered, opts: &Options, roots: &[&Expr]) -> Result<Resolved
     let mut sources: HashMap<PropId, PropSource> = HashMap::new();
     let mut exprs: HashMap<PropId, Expr> = HashMap::new();
     let mut order: Vec<PropId> = Vec::new();
+    // where each definition's steps begin in `order` (for loops)
+    let mut begins: HashMap<PropId, usize> = HashMap::new();
+    // the open loop: (target, the id standing for it in the loop, path)
+    let mut open: Option<(PropId, PropId, String)> = None;
+    // the loops found: (var, target, first step, last step, initial, path)
+    let mut loops: Vec<(PropId, PropId, usize, usize, f64, String)> = Vec::new();
     let mut reads: Vec<PropId> = Vec::new();
     for r in roots {
         r.reads(&mut reads);
@@ -1069,8 +1077,11 @@ fn resolve(g: &mut Gathered, opts: &Options, roots: &[&Expr]) -> Result<Resolved
                         marks: &mut HashMap<PropId, Mark>,
                         sources: &mut HashMap<PropId, PropSource>,
                         exprs: &mut HashMap<PropId, Expr>,
-                        stack: &mut Vec<(PropId, Vec<PropId>)>|
+                        stack: &mut Vec<(PropId, Vec<PropId>)>,
+                        begins: &mut HashMap<PropId, usize>,
+                        at: usize|
          -> Result<()> {
+            begins.insert(id, at);
             match source_of(g, id)? {
                 Src::Fixed(s) => {
                     sources.insert(id, s);
@@ -1093,7 +1104,16 @@ fn resolve(g: &mut Gathered, opts: &Options, roots: &[&Expr]) -> Result<Resolved
             }
             Ok(())
         };
-        push(g, start, &mut marks, &mut sources, &mut exprs, &mut stack)?;
+        push(
+            g,
+            start,
+            &mut marks,
+            &mut sources,
+            &mut exprs,
+            &mut stack,
+            &mut begins,
+            order.len(),
+        )?;
         while let Some((id, kids)) = stack.last_mut() {
             let id = *id;
             match kids.pop() {
@@ -1101,6 +1121,13 @@ fn resolve(g: &mut Gathered, opts: &Options, roots: &[&Expr]) -> Result<Resolved
                     marks.insert(id, Mark::Done);
                     order.push(id);
                     stack.pop();
+                    if let Some((target, var, path)) = open.take_if(|o| o.0 == id) {
+                        let initial = held
+                            .get(&g.names.names[target.index()])
+                            .copied()
+                            .unwrap_or(0.0);
+                        loops.push((var, target, begins[&target], order.len() - 1, initial, path));
+                    }
                 }
                 Some(k) => match marks.get(&k).copied().unwrap_or(Mark::New) {
                     Mark::Done => {}
@@ -1111,19 +1138,49 @@ fn resolve(g: &mut Gathered, opts: &Options, roots: &[&Expr]) -> Result<Resolved
                             .map(|(s, _)| g.names.names[s.index()].as_str())
                             .chain(std::iter::once(g.names.names[k.index()].as_str()))
                             .collect();
-                        let p = &g.names.places[k.index()];
-                        return Err(Error::File {
-                                path: p.file.clone(),
-                                reason: format!(
-                                    "line {}: <{}>: the properties depend on each other in a loop ({}), which has no steady state as a map; hold one with --set",
-                                    p.line,
-                                    p.element,
-                                    cycle.join(" -> ")
-                                ),
-                            });
+                        let path = cycle.join(" -> ");
+                        // one loop at a time: the value of `k` read here
+                        // is the loop's unknown (JSBSim: the previous
+                        // step's value), solved where `k` is computed
+                        let var = match &open {
+                            None => {
+                                let place = g.names.places[k.index()].clone();
+                                let name = format!("{} (loop)", g.names.names[k.index()]);
+                                let var = g.names.intern(&name, || place);
+                                sources.insert(var, PropSource::Held(0.0));
+                                marks.insert(var, Mark::Done);
+                                open = Some((k, var, path));
+                                var
+                            }
+                            Some((t, var, _)) if *t == k => *var,
+                            Some((t, _, first)) => {
+                                let p = &g.names.places[k.index()];
+                                return Err(Error::File {
+                                    path: p.file.clone(),
+                                    reason: format!(
+                                        "line {}: <{}>: the properties depend on each other in a loop ({path}) inside another loop ({first}, through {}); flightlin solves one loop at a time; hold one with --set",
+                                        p.line,
+                                        p.element,
+                                        g.names.names[t.index()]
+                                    ),
+                                });
+                            }
+                        };
+                        if let Some(e) = exprs.get_mut(&id) {
+                            e.map_props(&|p| if p == k { var } else { p });
+                        }
                     }
                     Mark::New => {
-                        push(g, k, &mut marks, &mut sources, &mut exprs, &mut stack)?;
+                        push(
+                            g,
+                            k,
+                            &mut marks,
+                            &mut sources,
+                            &mut exprs,
+                            &mut stack,
+                            &mut begins,
+                            order.len(),
+                        )?;
                     }
                 },
             }
@@ -1158,9 +1215,21 @@ fn resolve(g: &mut Gathered, opts: &Options, roots: &[&Expr]) -> Result<Resolved
             (map[id], e)
         })
         .collect();
+    let loops = loops
+        .into_iter()
+        .map(|(var, target, start, end, initial, path)| Loop {
+            var: map[&var],
+            target: map[&target],
+            start,
+            end,
+            initial,
+            path,
+        })
+        .collect();
     Ok(Resolved {
         table: PropertyTable { props },
         program,
+        loops,
         map,
     })
 }
