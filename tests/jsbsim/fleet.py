@@ -5,7 +5,7 @@ Markdown table (aircraft, loads, trims, what is not modelled or the error).
 
     python3 tests/jsbsim/fleet.py [--flightlin BIN] [--min-load N]
 
-Exit status 1 when fewer than N aircraft load (default 37, the count of
+Exit status 1 when fewer than N aircraft load (default 51, the count of
 docs/jsbsim.md).
 """
 import argparse
@@ -20,7 +20,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--flightlin", default=os.path.join(HERE, "..", "..", "target", "release", "flightlin"))
-    ap.add_argument("--min-load", type=int, default=37)
+    ap.add_argument("--min-load", type=int, default=51)
     args = ap.parse_args()
     import jsbsim
     root = os.path.join(jsbsim.get_default_root_dir(), "aircraft")

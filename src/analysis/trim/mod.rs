@@ -209,6 +209,28 @@ pub fn trim_in<A: AeroModel + ModelChecks, M: Atmosphere>(
             return Ok(t);
         }
     }
+    // straight flight of an aircraft that is not symmetric (a CG off the
+    // centreline, an engine's torque): the symmetric unknowns leave a
+    // lateral residual; the same flight with the lateral unknowns too is
+    // the coordinated turn at turn rate 0 (bank 0, the sideslip, aileron
+    // and rudder that cancel the side force, roll and yaw)
+    let lateral = matches!(
+        &first_err,
+        crate::error::Error::TrimNotConverged { residual, worst_equation, .. }
+            if residual.is_finite() && ["Y", "L", "N"].contains(&worst_equation.as_str())
+    );
+    if cond.maneuver == Maneuver::Straight && lateral {
+        let straight = FlightCondition {
+            maneuver: Maneuver::Turn {
+                spec: TurnSpec::TurnRate(0.0),
+                coordination: Coordination::ZeroLateralForce,
+            },
+            ..*cond
+        };
+        if let Ok(t) = trim_in(ac, &straight, opts, atm) {
+            return Ok(t);
+        }
+    }
     Err(first_err)
 }
 

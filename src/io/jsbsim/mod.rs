@@ -20,6 +20,7 @@ mod fcs;
 mod function;
 mod mass;
 mod propulsion;
+mod resolve;
 mod xml;
 
 pub use build::Options;
