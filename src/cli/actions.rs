@@ -240,21 +240,37 @@ fn vec3(v: &Vector3<f64>) -> Value {
     json!([v.x, v.y, v.z])
 }
 
-/// The output object of one point.
-fn output(ac: &NonlinearAircraft<FlightModel>, air: &AirData<f64>) -> Value {
+/// The output object of one point (line `line`); actions that are not
+/// finite are an error naming the first property that is not.
+fn output(ac: &NonlinearAircraft<FlightModel>, air: &AirData<f64>, line: usize) -> Result<Value> {
     let mut o = Map::new();
+    let mut first_bad = None;
     let (aero, thrust, props) = match &ac.aero {
         FlightModel::Jsbsim(j) => {
             let vals = j.properties(air);
             let [a, t] = j.split_actions(air, &vals);
             let mut props = BTreeMap::new();
             for (p, v) in j.table.props.iter().zip(&vals) {
+                if !v.is_finite() && first_bad.is_none() {
+                    first_bad = Some(format!(" (first: `{}` = {v})", p.name));
+                }
                 props.insert(p.name.clone(), json!(v));
             }
             (a, t, Some(props))
         }
         FlightModel::BuildUp(_) => (ac.aero.actions(air), Actions::zero(), None),
     };
+    let all = [aero.force, aero.moment, thrust.force, thrust.moment];
+    if all.iter().any(|v| v.iter().any(|x| !x.is_finite())) {
+        return Err(bad(
+            line,
+            "point",
+            format!(
+                "the model's actions are not finite at this point{}",
+                first_bad.unwrap_or_default()
+            ),
+        ));
+    }
     o.insert("aero_force".into(), vec3(&aero.force));
     o.insert("aero_moment".into(), vec3(&aero.moment));
     o.insert("thrust_force".into(), vec3(&thrust.force));
@@ -263,7 +279,7 @@ fn output(ac: &NonlinearAircraft<FlightModel>, air: &AirData<f64>) -> Value {
     if let Some(p) = props {
         o.insert("properties".into(), json!(p));
     }
-    Value::Object(o)
+    Ok(Value::Object(o))
 }
 
 /// Run `flightlin actions`: every output line, or the first error (nothing
@@ -309,7 +325,7 @@ pub fn actions_cmd(a: &ActionsArgs) -> Result<String> {
             }
             &variants[&key]
         };
-        let mut o = output(ac, &air);
+        let mut o = output(ac, &air, n)?;
         if let Some(notes) = o.as_object_mut() {
             notes.insert("notes".into(), json!(ac.aero.notes()));
         }

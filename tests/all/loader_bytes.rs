@@ -578,46 +578,6 @@ fn jsbsim_cases() -> Vec<(String, Vec<u8>)> {
     cases
 }
 
-/// The mutations that break the contract by a finding reported and not yet
-/// fixed in `src/`, each with its minimal reproducer in
-/// `fuzz/seeds/jsbsim_aircraft/finding_*.xml`: tolerated by
-/// [`jsbsim_mutations_never_panic`] (and printed), refused by the ignored
-/// [`jsbsim_findings_are_fixed`], which says when they are fixed (then
-/// empty this list and rename the seeds `regression_*.xml`).
-const JSBSIM_KNOWN: [(&str, &str); 8] = [
-    // a finite number times its unit's factor overflows to inf and is kept
-    // (io::jsbsim::mass::native, and location_in: finding_unit_overflow.xml,
-    // finding_location_overflow.xml)
-    ("rich: number 5 (`16`) replaced by `1e308`", "unit overflow"),
-    ("rich: number 6 (`11`) replaced by `1e308`", "unit overflow"),
-    // breakpoints a subnormal apart: the interpolation's 1 / (x1 - x0) is
-    // inf (aero::jsbsim::table::interp): finding_subnormal_breakpoint_gap.xml
-    (
-        "mini: number 37 (`0.3`) replaced by `1e-320`",
-        "subnormal gap",
-    ),
-    (
-        "rich: number 76 (`0.3`) replaced by `1e-320`",
-        "subnormal gap",
-    ),
-    (
-        "rich: number 85 (`0.5`) replaced by `1e-320`",
-        "subnormal gap",
-    ),
-    (
-        "rich: number 92 (`30`) replaced by `1e-320`",
-        "subnormal gap",
-    ),
-    (
-        "rich: number 94 (`0.5`) replaced by `1e-320`",
-        "subnormal gap",
-    ),
-    (
-        "mini: the lift table's `0.3   1.5` made `1e-320   1.5`",
-        "subnormal gap",
-    ),
-];
-
 /// The mini aircraft and the rich one load, tame, with finite actions.
 #[test]
 fn jsbsim_bases_load() {
@@ -642,7 +602,7 @@ fn jsbsim_mutations_never_panic() {
     let dir = JsbsimDir::new("jsbsim-mutations");
     let cases = jsbsim_cases();
     let (mut loaded, mut refused, mut not_finite) = (0, 0, 0);
-    let (mut broken, mut known) = (Vec::new(), Vec::new());
+    let mut broken = Vec::new();
     for (label, bytes) in &cases {
         match dir.check("mutated", bytes) {
             Ok(jsbsim_contract::Outcome::Loaded { finite, .. }) => {
@@ -650,18 +610,8 @@ fn jsbsim_mutations_never_panic() {
                 not_finite += usize::from(!finite);
             }
             Ok(jsbsim_contract::Outcome::Refused { .. }) => refused += 1,
-            Err(msg) => match JSBSIM_KNOWN.iter().find(|(l, _)| l == label) {
-                Some((_, finding)) => known.push(format!("{label} ({finding}): {msg}")),
-                None => broken.push(format!("{label}: {msg}")),
-            },
+            Err(msg) => broken.push(format!("{label}: {msg}")),
         }
-    }
-    if !known.is_empty() {
-        println!(
-            "{} mutations break the contract by the known findings (fuzz/seeds/jsbsim_aircraft/finding_*.xml):\n{}",
-            known.len(),
-            known.join("\n")
-        );
     }
     assert!(
         broken.is_empty(),
@@ -699,8 +649,6 @@ fn jsbsim_fuzz_seeds_and_regressions() {
         let bytes = std::fs::read(&path).expect("readable");
         let got = dir.check("seed", &bytes);
         match got {
-            // a reported finding, not yet fixed (see JSBSIM_KNOWN)
-            Err(msg) if name.starts_with("finding_") => println!("seed {name}: {msg}"),
             Err(msg) => panic!("seed {name}: {msg}"),
             Ok(o) if valid.contains(&name.as_str()) => assert_eq!(
                 o,
@@ -715,38 +663,4 @@ fn jsbsim_fuzz_seeds_and_regressions() {
         n += 1;
     }
     assert!(n >= valid.len(), "{n} seeds");
-}
-
-/// The known findings (`JSBSIM_KNOWN` and the `finding_*.xml` seeds) keep
-/// the contract: fails until `src/` fixes them (run with `--ignored`).
-#[test]
-#[ignore = "known findings of the JSBSim fuzzing, reported and not yet fixed in src/"]
-fn jsbsim_findings_are_fixed() {
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/seeds/jsbsim_aircraft");
-    let dir = JsbsimDir::new("jsbsim-findings");
-    let mut broken = Vec::new();
-    for e in std::fs::read_dir(&root).expect("fuzz/seeds/jsbsim_aircraft") {
-        let path = e.expect("entry").path();
-        let name = path
-            .file_name()
-            .expect("name")
-            .to_string_lossy()
-            .into_owned();
-        if name.starts_with("finding_") {
-            if let Err(msg) = dir.check("seed", &std::fs::read(&path).expect("readable")) {
-                broken.push(format!("{name}: {msg}"));
-            }
-        }
-    }
-    let cases = jsbsim_cases();
-    for (label, finding) in JSBSIM_KNOWN {
-        let (_, bytes) = cases
-            .iter()
-            .find(|(l, _)| l == label)
-            .unwrap_or_else(|| panic!("no mutation `{label}`"));
-        if let Err(msg) = dir.check("mutated", bytes) {
-            broken.push(format!("{label} ({finding}): {msg}"));
-        }
-    }
-    assert!(broken.is_empty(), "still broken:\n{}", broken.join("\n"));
 }

@@ -103,7 +103,7 @@ fn interp<D: Scalar>(x: D, bp: &[f64], mut f: impl FnMut(usize) -> D) -> D {
         let (x0, x1) = (bp[i], bp[i + 1]);
         let (y0, y1) = (f(i), f(i + 1));
         // JSBSim: factor = (key - x0) / (x1 - x0); value = factor (y1 - y0) + y0
-        (xc - x0) * (1.0 / (x1 - x0)) * (y1 - y0) + y0
+        (xc - x0) / (x1 - x0) * (y1 - y0) + y0
     })
 }
 

@@ -247,6 +247,18 @@ fn check_sorted(ctx: &Ctx, node: Node, what: &str, bp: &[f64]) -> Result<(), Err
     if bp.is_empty() {
         return Err(ctx.err(node, format!("the table has no {what} breakpoints")));
     }
+    if let Some(w) = bp
+        .windows(2)
+        .find(|w| !(w[1] - w[0]).is_normal() && w[1] > w[0])
+    {
+        return Err(ctx.err(
+            node,
+            format!(
+                "the {what} breakpoints {} and {} are too close or too far apart for a finite slope",
+                w[0], w[1]
+            ),
+        ));
+    }
     if let Some(w) = bp.windows(2).find(|w| w[1] <= w[0]) {
         return Err(ctx.err(
             node,

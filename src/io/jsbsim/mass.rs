@@ -29,6 +29,12 @@ pub fn location_in(ctx: &Ctx, node: Node) -> Result<Vector3<f64>, Error> {
             let k = super::xml::convert(unit, "IN")
                 .ok_or_else(|| ctx.err(node, format!("unknown length unit `{unit}`")))?;
             v[i] = x * k;
+            if !v[i].is_finite() {
+                return Err(ctx.err(
+                    c,
+                    format!("{x} {unit} is beyond the range of a number in inches"),
+                ));
+            }
         }
     }
     Ok(v)
@@ -44,7 +50,14 @@ pub fn native(ctx: &Ctx, node: Node, native: &str) -> Result<f64, Error> {
     }
     let k = super::xml::convert(unit, native)
         .ok_or_else(|| ctx.err(node, format!("unit `{unit}` does not convert to {native}")))?;
-    Ok(x * k)
+    let v = x * k;
+    if !v.is_finite() {
+        return Err(ctx.err(
+            node,
+            format!("{x} {unit} is beyond the range of a number in {native}"),
+        ));
+    }
+    Ok(v)
 }
 
 /// Read `<metrics>`.
