@@ -37,7 +37,9 @@ pub fn linearize9(
     t: &TrimResult,
     which: &[Output],
 ) -> Result<LinParts> {
-    let lin = t.linearize(ac)?;
+    let mut lin = t.linearize(ac)?;
+    // the model's own input names, as the CLI's JSON gives them
+    lin.inputs = ac.aero.input_names();
     let da = derivative_aircraft(ac, t)?;
     let sc = ChapterScaling::of(&da);
     let dec = decouples(&lin, &sc);
@@ -219,7 +221,11 @@ impl Trim {
     /// The names of the controls at a limit.
     #[getter]
     fn controls_at_limit(&self) -> Vec<&'static str> {
-        self.t.controls_at_limit()
+        let names = self.ac.aero.input_names();
+        (0..names.len())
+            .filter(|&i| self.t.at_limit[i])
+            .map(|i| names[i])
+            .collect()
     }
 
     /// False for a frozen-time reference (a pull-up or push-over, theta' !=

@@ -408,7 +408,10 @@ pub fn trim_json(ac: &NonlinearAircraft<FlightModel>, t: &TrimResult) -> serde_j
         "residual": res,
         "iterations": t.iterations,
         "max_residual": t.max_residual,
-        "controls_at_limit": t.controls_at_limit(),
+        "controls_at_limit": (0..4)
+            .filter(|&i| t.at_limit[i])
+            .map(|i| ac.aero.input_names()[i])
+            .collect::<Vec<_>>(),
         "steady": t.steady,
         "reference": {"V0": r.speed, "U0": r.u0, "V0_side": r.v0, "W0": r.w0, "q0": r.q0, "theta0": r.theta0},
         "one_sided": t.one_sided,
@@ -502,7 +505,9 @@ pub fn linearize_at_trim(
 ) -> Result<String> {
     check_speed(ac, cond)?;
     let t = trim_at(ac, cond, density)?;
-    let lin = t.linearize(ac)?;
+    let mut lin = t.linearize(ac)?;
+    // the model's own input names (JSBSim's commands for a JSBSim file)
+    lin.inputs = ac.aero.input_names();
     let da = derivative_aircraft(ac, &t)?;
     let sc = ChapterScaling::of(&da);
     let dec = decouples(&lin, &sc);
@@ -527,6 +532,15 @@ pub fn linearize_at_trim(
         s,
         "\nLinearization at the trim (the derivative aircraft extracted at the trim has exactly these M, K, U):"
     );
+    let names = ac.aero.input_names();
+    if names != crate::model::equations::input::NAMES {
+        let cols: Vec<String> = crate::model::equations::input::NAMES
+            .iter()
+            .zip(names.iter().zip(ac.aero.input_units()))
+            .map(|(c, (n, u))| format!("{c} = {n} ({u})"))
+            .collect();
+        let _ = writeln!(s, "Input columns: {}", cols.join(", "));
+    }
     if !dec {
         let _ = writeln!(
             s,
