@@ -43,7 +43,8 @@ pub fn linearize9(
     let da = derivative_aircraft(ac, t)?;
     let sc = ChapterScaling::of(&da);
     let dec = decouples(&lin, &sc);
-    let ss = aircraft_model(&ac.in_air(t.air), &t.state, &t.controls, which)?;
+    let mut ss = aircraft_model(&ac.in_air(t.air), &t.state, &t.controls, which)?;
+    ss.inputs = lin.inputs.iter().map(|s| s.to_string()).collect();
     let full = SysData {
         name: "full".into(),
         ns: NamedSystem::new(&lin, row::NAMES),
@@ -84,7 +85,8 @@ pub fn linearize9(
 /// NONLINEAR.toml --twelve-state` computes it (position north 0, east 0,
 /// down minus the altitude); its outputs are its twelve states.
 pub fn linearize12_parts(ac: &NonlinearAircraft<FlightModel>, t: &TrimResult) -> Result<LinParts> {
-    let l = linearize12(ac, &state12(&t.state, 0.0, 0.0, t.altitude), &t.controls)?;
+    let mut l = linearize12(ac, &state12(&t.state, 0.0, 0.0, t.altitude), &t.controls)?;
+    l.inputs = ac.aero.input_names();
     let full = SysData {
         name: "full".into(),
         ns: NamedSystem::new(&l, NAV_ROWS),

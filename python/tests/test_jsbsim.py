@@ -8,6 +8,7 @@ installed, its 737 with its flaps held and from a copy outside the tree."""
 from __future__ import annotations
 
 import math
+import os
 import shutil
 import subprocess
 from pathlib import Path
@@ -228,6 +229,8 @@ def jsbsim_root():
         )
         if r.returncode == 0 and (Path(r.stdout.strip()) / "aircraft/737/737.xml").is_file():
             return Path(r.stdout.strip())
+    if os.environ.get("FLIGHTLIN_REQUIRE_OPTIONAL") == "1":
+        pytest.fail("the jsbsim package is required here (FLIGHTLIN_REQUIRE_OPTIONAL=1) but is not installed")
     pytest.skip("the jsbsim package (pip install jsbsim) is not installed")
 
 

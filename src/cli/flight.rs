@@ -579,7 +579,8 @@ pub fn linearize12_at_trim(
     use crate::analysis::position::{linearize12, state12, NAMES_12};
     check_speed(ac, cond)?;
     let t = trim(ac, cond, &TrimOptions::default())?;
-    let l = linearize12(ac, &state12(&t.state, 0.0, 0.0, t.altitude), &t.controls)?;
+    let mut l = linearize12(ac, &state12(&t.state, 0.0, 0.0, t.altitude), &t.controls)?;
+    l.inputs = ac.aero.input_names();
     let ev = eigenvalues(&l.a);
     if json {
         let v = serde_json::json!({
