@@ -459,7 +459,11 @@ def check(args, xml, root, gen, mp, summary):
                + [dvd[i][j] - full["M"][i][j] for j in range(3)]
                + [full["U"][i][j] for j in range(4)] for i in range(6)]
         score("actions_jacobian", rel(flat(row[:13] for row in aj), flat(ref)), opts)
-        if level is not None:
+        # the level kernel holds where the crate solved the symmetric
+        # unknowns; for an asymmetric aircraft (the c172p's CG off the
+        # centreline) the crate trims straight flight with the lateral
+        # unknowns too (a turn at rate 0), which the level kernel is not
+        if level is not None and t["condition"].startswith("straight"):
             z = [t["state"]["alpha"], u[1], u[0]]
             sl, r, jl = gen.trim_level(z, list(level), jacobian=True)
             if sl:
