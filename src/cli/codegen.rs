@@ -130,6 +130,7 @@ fn prepare(
         let ac = super::flight::load_nonlinear(file)?;
         (ac.name.clone(), trace_aircraft(&ac.mass, ac.g, &ac.aero)?)
     } else {
+        super::load::refuse_jsbsim_options(file)?;
         let ac = crate::io::aircraft_file::load(file)?;
         let rigid = ac.rigid_aircraft();
         (

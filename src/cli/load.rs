@@ -51,5 +51,26 @@ pub fn load_nonlinear(path: &Path) -> Result<NonlinearAircraft<FlightModel>> {
         let opts = JSBSIM_OPTIONS.with(|o| o.borrow().clone());
         return Ok(crate::io::jsbsim::load_with(path, &opts)?.into());
     }
+    refuse_jsbsim_options(path)?;
     Ok(buildup::load(path)?.into())
+}
+
+/// An error when `--set` or `--jsbsim-root` is given for a file that is
+/// not a JSBSim aircraft (they would have no effect).
+pub fn refuse_jsbsim_options(path: &Path) -> Result<()> {
+    let opts = JSBSIM_OPTIONS.with(|o| o.borrow().clone());
+    let field = if !opts.set.is_empty() {
+        "--set"
+    } else if opts.root.is_some() {
+        "--jsbsim-root"
+    } else {
+        return Ok(());
+    };
+    Err(crate::error::Error::InvalidParameter {
+        field: field.into(),
+        reason: format!(
+            "applies to a JSBSim aircraft (.xml); {} is not one",
+            path.display()
+        ),
+    })
 }

@@ -494,7 +494,10 @@ pub fn derivative_or_trimmed(
 /// Load the aircraft file, or the built-in default aircraft.
 pub fn load_or_default(file: &Option<PathBuf>) -> Result<(DerivativeAircraft, String)> {
     Ok(match file {
-        Some(p) => (aircraft_file::load(p)?, p.display().to_string()),
+        Some(p) => {
+            load::refuse_jsbsim_options(p)?;
+            (aircraft_file::load(p)?, p.display().to_string())
+        }
         None => (
             aircraft_file::default_aircraft()?,
             DEFAULT_AIRCRAFT_SOURCE.to_string(),
@@ -536,7 +539,10 @@ pub fn linearize(args: &LinearizeArgs) -> Result<String> {
         });
     }
     let (ac, label) = match &args.file {
-        Some(p) => (aircraft_file::load(p)?, p.display().to_string()),
+        Some(p) => {
+            load::refuse_jsbsim_options(p)?;
+            (aircraft_file::load(p)?, p.display().to_string())
+        }
         None => (
             aircraft_file::default_aircraft()?,
             DEFAULT_AIRCRAFT_SOURCE.to_string(),

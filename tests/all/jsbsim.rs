@@ -341,3 +341,35 @@ fn an_algebraic_loop_is_solved_with_exact_derivatives() {
     );
     let _ = std::fs::remove_dir_all(dir);
 }
+
+#[test]
+fn jsbsim_options_for_other_files_are_refused() {
+    for (args, field) in [
+        (
+            vec![
+                "trim",
+                "aircraft/trainer.toml",
+                "--speed",
+                "60",
+                "--set",
+                "fcs/flap-cmd-norm=1",
+            ],
+            "--set",
+        ),
+        (
+            vec![
+                "--jsbsim-root",
+                "tests",
+                "linearize",
+                "aircraft/navion.toml",
+            ],
+            "--jsbsim-root",
+        ),
+    ] {
+        let out = flightlin(&args, "");
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        assert!(out.stdout.is_empty());
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(field) && err.contains("JSBSim"), "{err}");
+    }
+}
