@@ -165,7 +165,14 @@ struct Konst<'a> {
     last: &'a HashMap<String, usize>,
     /// Known values (`None`: not a constant, or being computed).
     memo: &'a mut HashMap<PropId, Option<f64>>,
+    /// How deep [`Konst::value`] has recursed: a chain of definitions
+    /// deeper than [`MAX_FOLD_DEPTH`] is taken as not constant (no stack
+    /// overflow on a pathological file).
+    depth: usize,
 }
+
+/// The deepest chain of definitions folded to a constant.
+const MAX_FOLD_DEPTH: usize = 200;
 
 impl Konst<'_> {
     /// The value of `id` if its source is a constant: held by `--set`,
@@ -174,6 +181,9 @@ impl Konst<'_> {
     fn value(&mut self, id: PropId) -> Option<f64> {
         if let Some(v) = self.memo.get(&id) {
             return *v;
+        }
+        if self.depth >= MAX_FOLD_DEPTH {
+            return None;
         }
         self.memo.insert(id, None);
         let name = &self.g.names.names[id.index()];
@@ -186,8 +196,11 @@ impl Konst<'_> {
             if d.unsupported.is_some() {
                 None
             } else {
+                self.depth += 1;
                 let e = self.fold(&d.expr);
-                self.eval(&e)
+                let v = self.eval(&e);
+                self.depth -= 1;
+                v
             }
         } else if let Some(v) = self.held.get(name) {
             Some(*v)
@@ -323,6 +336,7 @@ pub(super) fn resolve(g: &mut Gathered, opts: &Options, roots: &[&Expr]) -> Resu
                 held: &held,
                 last: &last,
                 memo: &mut memo,
+                depth: 0,
             };
             return Ok(Src::Def(
                 k.fold(&d.expr),
