@@ -373,3 +373,44 @@ fn jsbsim_options_for_other_files_are_refused() {
         assert!(err.contains(field) && err.contains("JSBSim"), "{err}");
     }
 }
+
+/// The `<property>` elements of an `<output>` section name what JSBSim
+/// logs: they declare nothing (the gear stays down, JSBSim's default).
+#[test]
+fn output_sections_declare_no_properties() {
+    let dir = tempdir();
+    let d = dir.join("aircraft/logged");
+    std::fs::create_dir_all(d.join("Systems")).expect("mkdir");
+    std::fs::create_dir_all(d.join("Engines")).expect("mkdir");
+    let src = "tests/data/jsbsim/aircraft/mini";
+    for f in ["Systems/fcs.xml", "Engines/jet.xml", "Engines/direct.xml"] {
+        std::fs::copy(format!("{src}/{f}"), d.join(f)).expect("copy");
+    }
+    let text = std::fs::read_to_string(MINI).expect("read");
+    // the drag's constant times the gear position, and an output section
+    // that lists the gear position
+    let edited = text
+        .replace(
+            "<value> 0.03 </value>",
+            "<product> <value> 0.03 </value> <property>gear/gear-pos-norm</property> </product>",
+        )
+        .replace(
+            "</fdm_config>",
+            "<output name=\"log.csv\" type=\"CSV\" rate=\"10\"><property>gear/gear-pos-norm</property></output>\n</fdm_config>",
+        );
+    assert_ne!(edited, text);
+    let path = d.join("logged.xml");
+    std::fs::write(&path, edited).expect("write");
+    let pt = r#"{"altitude":1000,"airspeed":50,"alpha":0.05,"beta":0}"#;
+    let a = flightlin(&["actions", MINI, "--points", "-"], pt);
+    let b = flightlin(
+        &["actions", path.to_str().expect("utf8"), "--points", "-"],
+        pt,
+    );
+    assert!(a.status.success() && b.status.success());
+    let va: serde_json::Value = serde_json::from_slice(&a.stdout).expect("json");
+    let vb: serde_json::Value = serde_json::from_slice(&b.stdout).expect("json");
+    assert_eq!(va["aero_force"], vb["aero_force"]);
+    assert_eq!(vb["properties"]["gear/gear-pos-norm"], 1.0);
+    let _ = std::fs::remove_dir_all(dir);
+}

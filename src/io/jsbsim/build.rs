@@ -415,10 +415,20 @@ pub(super) fn build(path: &Path, opts: &Options) -> Result<NonlinearAircraft<Jsb
         g.held.push((format!("inertia/cg-{ax}-in"), mb.cg[i]));
     }
     // `<property value=...>` declarations of the other sections
-    // (FGModel::Load reads them in every model element)
+    // (FGModel::Load reads them in every model element; not in <output>,
+    // whose <property> elements name what to log)
+    const MODELS: [&str; 7] = [
+        "metrics",
+        "mass_balance",
+        "propulsion",
+        "aerodynamics",
+        "ground_reactions",
+        "external_reactions",
+        "buoyant_forces",
+    ];
     for sec in elements(top) {
         let tag = sec.tag_name().name();
-        if ["system", "flight_control", "autopilot"].contains(&tag) {
+        if !MODELS.contains(&tag) {
             continue;
         }
         let dirs = if tag == "aerodynamics" {
