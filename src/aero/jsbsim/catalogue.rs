@@ -179,6 +179,10 @@ builtins! {
     HDot => "velocities/h-dot-fps",
     /// Ground speed (ft/s), at zero attitude (no wind).
     Vg => "velocities/vg-fps",
+    /// Density altitude (ft): the geometric altitude of the standard
+    /// atmosphere with this density (FGStandardAtmosphere's
+    /// `CalculateDensityAltitude`, layer by layer).
+    DensityAltitude => "atmosphere/density-altitude",
 }
 
 impl Builtin {
@@ -211,6 +215,82 @@ fn rho_sl() -> f64 {
 /// The standard day's sea-level speed of sound (ft/s).
 fn sound_sl() -> f64 {
     (SH_RATIO * reng0() * SL_TEMPERATURE).sqrt()
+}
+
+/// FGStandardAtmosphere's temperature table: geopotential altitude (ft)
+/// and temperature (R) at the base of each layer.
+const STD_LAYERS: [(f64, f64); 9] = [
+    (0.0, 518.67),
+    (36089.2388, 389.97),
+    (65616.7979, 389.97),
+    (104986.8766, 411.57),
+    (154199.4751, 487.17),
+    (167322.8346, 487.17),
+    (232939.6325, 386.37),
+    (278385.8268, 336.5028),
+    (298556.4304, 336.5028),
+];
+
+/// FGStandardAtmosphere's `g0` (ft/s^2).
+const G0_FT: f64 = 9.80665 / FT;
+
+/// FGStandardAtmosphere's Earth radius for geopotential altitude (ft).
+const EARTH_RADIUS_FT: f64 = 6356766.0 / FT;
+
+/// The standard atmosphere's lapse rate of each layer (R/ft) and density
+/// at the base of each layer (slug/ft^3), computed as FGStandardAtmosphere
+/// does (`CalculateLapseRates`, `CalculatePressureBreakpoints`,
+/// `CalculateStdDensityBreakpoints`).
+fn std_layers() -> ([f64; 8], [f64; 9]) {
+    let r = reng0();
+    let mut lapse = [0.0; 8];
+    for (b, l) in lapse.iter_mut().enumerate() {
+        let ((h0, t0), (h1, t1)) = (STD_LAYERS[b], STD_LAYERS[b + 1]);
+        *l = (t1 - t0) / (h1 - h0);
+    }
+    let mut p = [0.0; 9];
+    p[0] = SL_PRESSURE;
+    for b in 0..8 {
+        let ((h0, tmb), (h1, _)) = (STD_LAYERS[b], STD_LAYERS[b + 1]);
+        let dh = h1 - h0;
+        p[b + 1] = if lapse[b] != 0.0 {
+            let e = G0_FT / (r * lapse[b]);
+            p[b] * (tmb / (tmb + lapse[b] * dh)).powf(e)
+        } else {
+            p[b] * (-G0_FT * dh / (r * tmb)).exp()
+        };
+    }
+    let mut rho = [0.0; 9];
+    for (i, d) in rho.iter_mut().enumerate() {
+        *d = p[i] / (r * STD_LAYERS[i].1);
+    }
+    (lapse, rho)
+}
+
+/// FGStandardAtmosphere's `CalculateDensityAltitude(rho)`: the layer whose
+/// base density is the first at or below `rho`, the barometric formula for
+/// density solved for the geopotential altitude there, then the geometric
+/// altitude (ft).
+fn density_altitude<D: Scalar>(rho: D) -> D {
+    let (lapse, base) = std_layers();
+    let r = reng0();
+    let layer = |b: usize| {
+        let (hb, tmb) = STD_LAYERS[b];
+        let (l, pb) = (lapse[b], base[b]);
+        let h = if l != 0.0 {
+            let e = -1.0 / (1.0 + G0_FT / (r * l));
+            ((rho * (1.0 / pb)).powf(e) - 1.0) * (tmb / l) + hb
+        } else {
+            (rho * (1.0 / pb)).ln() * (-r * tmb / G0_FT) + hb
+        };
+        h * EARTH_RADIUS_FT / (-h + EARTH_RADIUS_FT)
+    };
+    // b = the first layer with rho >= the next one's base density, else 7
+    let mut out = layer(7);
+    for b in (0..7).rev() {
+        out = D::select(rho, Cmp::Ge, base[b + 1], || layer(b), || out);
+    }
+    out
 }
 
 /// FGAuxiliary's `PitotTotalPressure(mach, p)`: isentropic below Mach 1,
@@ -403,6 +483,38 @@ impl<D: Scalar> Flight<D> {
             Builtin::VDown => w,
             Builtin::HDot => -w,
             Builtin::Vg => (u * u + v * v).sqrt(),
+            Builtin::DensityAltitude => density_altitude(self.rho),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::density_altitude;
+
+    /// `atmosphere/rho-slugs_ft3` and `atmosphere/density-altitude` of
+    /// JSBSim 1.3.3 (its Python package, the standard atmosphere, printed
+    /// at `ic/h-sl-ft` = 0, 3000, 20000, 36089.2388, 40000, 65616.7979,
+    /// 70000, 100000 ft): the same density altitudes from the same
+    /// densities, in each layer and at the layers' bases.
+    #[test]
+    fn density_altitude_equals_jsbsims() {
+        let jsbsim = [
+            (0.0023769117527742576, 0.0),
+            (0.002175180498847207, 3000.000000000004),
+            (0.001267266057940496, 20000.000000003718),
+            (0.000707834486542921, 36089.2388000004),
+            (0.0005872788458015207, 40000.0),
+            (0.00017251350672916008, 65616.79789999872),
+            (0.00013920197169695707, 69999.9999999999),
+            (3.3182274582540185e-05, 100000.00000000004),
+        ];
+        for (rho, h) in jsbsim {
+            let got: f64 = density_altitude(rho);
+            assert!(
+                (got - h).abs() <= 1e-9 * h.max(1.0),
+                "rho {rho}: {got} vs {h}"
+            );
         }
     }
 }
