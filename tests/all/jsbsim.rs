@@ -414,3 +414,89 @@ fn output_sections_declare_no_properties() {
     assert_eq!(vb["properties"]["gear/gear-pos-norm"], 1.0);
     let _ = std::fs::remove_dir_all(dir);
 }
+
+/// Straight and level flight of an aircraft whose CG is off the centreline
+/// (as the c172p's): the symmetric unknowns leave a rolling moment, so the
+/// trim solves the lateral unknowns too (the turn at rate 0), with bank 0
+/// and every residual below the trim's tolerance.
+#[test]
+fn an_asymmetric_aircraft_trims_straight_with_the_lateral_unknowns() {
+    let dir = tempdir();
+    let d = dir.join("aircraft/lopsided");
+    std::fs::create_dir_all(d.join("Systems")).expect("mkdir");
+    std::fs::create_dir_all(d.join("Engines")).expect("mkdir");
+    let src = "tests/data/jsbsim/aircraft/mini";
+    for f in ["Systems/fcs.xml", "Engines/jet.xml", "Engines/direct.xml"] {
+        std::fs::copy(format!("{src}/{f}"), d.join(f)).expect("copy");
+    }
+    // the empty CG 3 in right of the centreline, and a rolling moment from
+    // the aileron and sideslip to balance it
+    let text = std::fs::read_to_string(MINI).expect("read");
+    let edited = text
+        .replace(
+            "<x> 96 </x> <y> 0 </y> <z> -2 </z>",
+            "<x> 96 </x> <y> 3 </y> <z> -2 </z>",
+        )
+        .replace(
+            "</aerodynamics>",
+            r#"<axis name="ROLL">
+      <function name="aero/moment/l">
+        <product>
+          <property>aero/qbar-area</property>
+          <property>metrics/bw-ft</property>
+          <sum>
+            <product> <value> -0.1 </value> <property>aero/beta-rad</property> </product>
+            <product> <value> 0.2 </value> <property>fcs/aileron-cmd-norm</property> </product>
+          </sum>
+        </product>
+      </function>
+    </axis>
+    <axis name="YAW">
+      <function name="aero/moment/n">
+        <product>
+          <property>aero/qbar-area</property>
+          <property>metrics/bw-ft</property>
+          <sum>
+            <product> <value> 0.1 </value> <property>aero/beta-rad</property> </product>
+            <product> <value> -0.1 </value> <property>fcs/rudder-cmd-norm</property> </product>
+          </sum>
+        </product>
+      </function>
+    </axis>
+    <axis name="SIDE">
+      <function name="aero/force/y">
+        <product>
+          <property>aero/qbar-area</property>
+          <product> <value> -0.5 </value> <property>aero/beta-rad</property> </product>
+        </product>
+      </function>
+    </axis>
+  </aerodynamics>"#,
+        );
+    assert_ne!(edited, text);
+    let path = d.join("lopsided.xml");
+    std::fs::write(&path, edited).expect("write");
+    let p = path.to_str().expect("utf8");
+    let out = flightlin(&["trim", p, "--speed", "60", "--format", "json"], "");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+    let cond = v["condition"].as_str().expect("condition");
+    assert!(cond.contains("turn rate 0"), "{cond}");
+    assert!(v["max_residual"].as_f64().expect("residual") < 1e-9, "{v}");
+    assert!(v["state"]["phi"].as_f64().expect("phi").abs() < 1e-12);
+    // the aileron balances the CG's rolling moment: not zero
+    let da = v["controls"]["fcs/aileron-cmd-norm"].as_f64().expect("da");
+    assert!(da.abs() > 1e-6, "{v}");
+    // the symmetric aircraft trims with the symmetric unknowns
+    let out = flightlin(&["trim", MINI, "--speed", "60", "--format", "json"], "");
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+    assert!(
+        v["condition"].as_str().expect("c").starts_with("straight"),
+        "{v}"
+    );
+    let _ = std::fs::remove_dir_all(dir);
+}
