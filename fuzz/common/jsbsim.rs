@@ -106,86 +106,53 @@ fn tame_divisor(e: &Expr, positive: &[PropId]) -> bool {
 /// Every number of an expression within [`TAME_MAX`], and none of the
 /// partial operations (a quotient only by a [`tame_divisor`]).
 fn tame_expr(e: &Expr, positive: &[PropId]) -> bool {
-    let tame = |e: &Expr| tame_expr(e, positive);
-    let all = |v: &[Expr]| v.iter().all(tame);
-    match e {
+    every_node(e, |n| match n {
         Expr::Const(c) => c.abs() <= TAME_MAX,
-        Expr::Prop(_) => true,
-        Expr::Neg(a) => tame(a),
-        Expr::Sum(v)
-        | Expr::Product(v)
-        | Expr::Difference(v)
-        | Expr::Min(v)
-        | Expr::Max(v)
-        | Expr::Avg(v)
-        | Expr::And(v)
-        | Expr::Or(v) => all(v),
         // the import's own quotients (aerosurface_scale's by its domain,
         // the load factor by the weight, the lift coefficient by qbar S)
         // divide by a constant or by a property positive at the state
-        Expr::Quotient(a, b) => tame_expr(a, positive) && tame_divisor(b, positive),
+        Expr::Quotient(_, b) => tame_divisor(b, positive),
         Expr::Pow(..) | Expr::Mod(..) => false,
-        Expr::Atan2(a, b) | Expr::Compare(_, a, b) => tame(a) && tame(b),
-        Expr::Unary(op, a) => {
-            let partial = matches!(
-                op,
-                Unary::Tan
-                    | Unary::Asin
-                    | Unary::Acos
-                    | Unary::Exp
-                    | Unary::Ln
-                    | Unary::Log2
-                    | Unary::Log10
-                    | Unary::Sqrt
-            );
-            !partial && tame(a)
-        }
-        Expr::IfThen(c, a, b) | Expr::Clip(c, a, b) => tame(c) && tame(a) && tame(b),
-        Expr::Switch(i, v) => tame(i) && all(v),
-        Expr::Table(t) => {
-            t.args.iter().all(tame)
-                && grid_all(&t.grid, &mut |bp, data| {
-                    bp.iter().chain(data).all(|x| x.abs() <= TAME_MAX)
-                })
-        }
-    }
+        Expr::Unary(op, _) => !matches!(
+            op,
+            Unary::Tan
+                | Unary::Asin
+                | Unary::Acos
+                | Unary::Exp
+                | Unary::Ln
+                | Unary::Log2
+                | Unary::Log10
+                | Unary::Sqrt
+        ),
+        Expr::Table(t) => grid_all(&t.grid, &mut |bp, data| {
+            bp.iter().chain(data).all(|x| x.abs() <= TAME_MAX)
+        }),
+        _ => true,
+    })
 }
 
 /// Every number of an expression finite, its tables' breakpoints strictly
 /// increasing.
 fn finite_expr(e: &Expr) -> bool {
-    let all = |v: &[Expr]| v.iter().all(finite_expr);
-    match e {
+    every_node(e, |n| match n {
         Expr::Const(c) => c.is_finite(),
-        Expr::Prop(_) => true,
-        Expr::Neg(a) | Expr::Unary(_, a) => finite_expr(a),
-        Expr::Sum(v)
-        | Expr::Product(v)
-        | Expr::Difference(v)
-        | Expr::Min(v)
-        | Expr::Max(v)
-        | Expr::Avg(v)
-        | Expr::And(v)
-        | Expr::Or(v) => all(v),
-        Expr::Quotient(a, b)
-        | Expr::Pow(a, b)
-        | Expr::Mod(a, b)
-        | Expr::Atan2(a, b)
-        | Expr::Compare(_, a, b) => finite_expr(a) && finite_expr(b),
-        Expr::IfThen(c, a, b) | Expr::Clip(c, a, b) => {
-            finite_expr(c) && finite_expr(a) && finite_expr(b)
-        }
-        Expr::Switch(i, v) => finite_expr(i) && all(v),
         Expr::Table(t) => {
-            t.args.iter().all(finite_expr)
-                && t.args.len() == t.grid.dims()
+            t.args.len() == t.grid.dims()
                 && grid_all(&t.grid, &mut |bp, data| {
                     !bp.is_empty()
                         && bp.iter().chain(data).all(|x| x.is_finite())
                         && bp.windows(2).all(|w| w[1] > w[0])
                 })
         }
-    }
+        _ => true,
+    })
+}
+
+/// Whether `ok` holds at every node of `e` (its tables' arguments too).
+fn every_node(e: &Expr, mut ok: impl FnMut(&Expr) -> bool) -> bool {
+    let mut all = true;
+    e.visit(&mut |n| all &= ok(n));
+    all
 }
 
 /// Every expression of the model (the program, the axes, the reference

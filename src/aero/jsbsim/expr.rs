@@ -171,24 +171,30 @@ impl Expr {
         found
     }
 
-    /// Call `f` on this expression and every one inside it.
-    fn visit(&self, f: &mut impl FnMut(&Expr)) {
+    /// Call `f` on this expression and every one inside it (a table's
+    /// arguments too), parents before children.
+    pub fn visit(&self, f: &mut impl FnMut(&Expr)) {
         f(self);
+        self.for_each_child(&mut |c| c.visit(f));
+    }
+
+    /// Call `f` on each direct sub-expression (a table's arguments).
+    fn for_each_child(&self, f: &mut impl FnMut(&Expr)) {
         match self {
             Expr::Const(_) | Expr::Prop(_) => {}
-            Expr::Neg(a) | Expr::Unary(_, a) => a.visit(f),
+            Expr::Neg(a) | Expr::Unary(_, a) => f(a),
             Expr::Quotient(a, b)
             | Expr::Pow(a, b)
             | Expr::Atan2(a, b)
             | Expr::Mod(a, b)
             | Expr::Compare(_, a, b) => {
-                a.visit(f);
-                b.visit(f);
+                f(a);
+                f(b);
             }
             Expr::IfThen(a, b, c) | Expr::Clip(a, b, c) => {
-                a.visit(f);
-                b.visit(f);
-                c.visit(f);
+                f(a);
+                f(b);
+                f(c);
             }
             Expr::Sum(v)
             | Expr::Product(v)
@@ -197,12 +203,47 @@ impl Expr {
             | Expr::Max(v)
             | Expr::Avg(v)
             | Expr::And(v)
-            | Expr::Or(v) => v.iter().for_each(|x| x.visit(f)),
+            | Expr::Or(v) => v.iter().for_each(f),
             Expr::Switch(i, v) => {
-                i.visit(f);
-                v.iter().for_each(|x| x.visit(f));
+                f(i);
+                v.iter().for_each(f);
             }
-            Expr::Table(t) => t.args.iter().for_each(|x| x.visit(f)),
+            Expr::Table(t) => t.args.iter().for_each(f),
+        }
+    }
+
+    /// Call `f` on each direct sub-expression (a table's arguments),
+    /// mutable.
+    pub fn for_each_child_mut(&mut self, f: &mut impl FnMut(&mut Expr)) {
+        match self {
+            Expr::Const(_) | Expr::Prop(_) => {}
+            Expr::Neg(a) | Expr::Unary(_, a) => f(a),
+            Expr::Quotient(a, b)
+            | Expr::Pow(a, b)
+            | Expr::Atan2(a, b)
+            | Expr::Mod(a, b)
+            | Expr::Compare(_, a, b) => {
+                f(a);
+                f(b);
+            }
+            Expr::IfThen(a, b, c) | Expr::Clip(a, b, c) => {
+                f(a);
+                f(b);
+                f(c);
+            }
+            Expr::Sum(v)
+            | Expr::Product(v)
+            | Expr::Difference(v)
+            | Expr::Min(v)
+            | Expr::Max(v)
+            | Expr::Avg(v)
+            | Expr::And(v)
+            | Expr::Or(v) => v.iter_mut().for_each(f),
+            Expr::Switch(i, v) => {
+                f(i);
+                v.iter_mut().for_each(f);
+            }
+            Expr::Table(t) => t.args.iter_mut().for_each(f),
         }
     }
 
@@ -301,72 +342,19 @@ impl Expr {
 
     /// Every property the expression reads, appended to `out`.
     pub fn reads(&self, out: &mut Vec<PropId>) {
-        match self {
-            Expr::Const(_) => {}
-            Expr::Prop(p) => out.push(*p),
-            Expr::Neg(a) | Expr::Unary(_, a) => a.reads(out),
-            Expr::Sum(v)
-            | Expr::Product(v)
-            | Expr::Difference(v)
-            | Expr::Min(v)
-            | Expr::Max(v)
-            | Expr::Avg(v)
-            | Expr::And(v)
-            | Expr::Or(v) => v.iter().for_each(|a| a.reads(out)),
-            Expr::Quotient(a, b)
-            | Expr::Pow(a, b)
-            | Expr::Atan2(a, b)
-            | Expr::Mod(a, b)
-            | Expr::Compare(_, a, b) => {
-                a.reads(out);
-                b.reads(out);
+        self.visit(&mut |e| {
+            if let Expr::Prop(p) = e {
+                out.push(*p);
             }
-            Expr::IfThen(a, b, c) | Expr::Clip(a, b, c) => {
-                a.reads(out);
-                b.reads(out);
-                c.reads(out);
-            }
-            Expr::Switch(i, v) => {
-                i.reads(out);
-                v.iter().for_each(|a| a.reads(out));
-            }
-            Expr::Table(t) => t.reads(out),
-        }
+        });
     }
 
     /// The expression with every property renamed by `f` (used when
     /// properties are renumbered).
     pub fn map_props(&mut self, f: &impl Fn(PropId) -> PropId) {
         match self {
-            Expr::Const(_) => {}
             Expr::Prop(p) => *p = f(*p),
-            Expr::Neg(a) | Expr::Unary(_, a) => a.map_props(f),
-            Expr::Sum(v)
-            | Expr::Product(v)
-            | Expr::Difference(v)
-            | Expr::Min(v)
-            | Expr::Max(v)
-            | Expr::Avg(v)
-            | Expr::And(v)
-            | Expr::Or(v) => v.iter_mut().for_each(|a| a.map_props(f)),
-            Expr::Quotient(a, b)
-            | Expr::Pow(a, b)
-            | Expr::Atan2(a, b)
-            | Expr::Mod(a, b)
-            | Expr::Compare(_, a, b) => {
-                a.map_props(f);
-                b.map_props(f);
-            }
-            Expr::IfThen(a, b, c) | Expr::Clip(a, b, c) => {
-                a.map_props(f);
-                b.map_props(f);
-                c.map_props(f);
-            }
-            Expr::Switch(i, v) => {
-                i.map_props(f);
-                v.iter_mut().for_each(|a| a.map_props(f));
-            }
-            Expr::Table(t) => t.map_props(f),
+            e => e.for_each_child_mut(&mut |c| c.map_props(f)),
         }
     }
 }

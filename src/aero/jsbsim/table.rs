@@ -9,7 +9,7 @@
 //! segment and both sides of each end. Breakpoints are strictly increasing
 //! (the loader checks them and names the table where they are not).
 
-use super::expr::{Expr, PropId};
+use super::expr::Expr;
 use crate::model::scalar::{lift, Scalar};
 use crate::model::symbolic::Cmp;
 
@@ -115,19 +115,5 @@ impl Table {
             *a = e.eval::<D>(vals);
         }
         self.grid.eval(&args[..self.args.len()])
-    }
-
-    /// Every property the table's arguments read, appended to `out`.
-    pub fn reads(&self, out: &mut Vec<PropId>) {
-        for a in &self.args {
-            a.reads(out);
-        }
-    }
-
-    /// The table with its arguments' properties renamed by `f`.
-    pub fn map_props(&mut self, f: &impl Fn(PropId) -> PropId) {
-        for a in &mut self.args {
-            a.map_props(f);
-        }
     }
 }

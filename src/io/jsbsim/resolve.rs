@@ -229,50 +229,34 @@ impl Konst<'_> {
     /// `e` with every `ifthen` and `switch` of constant condition replaced
     /// by its branch taken.
     fn fold(&mut self, e: &Expr) -> Expr {
-        let mut f = |x: &Expr| Box::new(self.fold(x));
-        match e {
-            Expr::IfThen(c, a, b) => {
-                let c = self.fold(c);
-                match self.eval(&c) {
-                    Some(v) if v != 0.0 => self.fold(a),
-                    Some(_) => self.fold(b),
-                    None => {
-                        Expr::IfThen(Box::new(c), Box::new(self.fold(a)), Box::new(self.fold(b)))
-                    }
-                }
-            }
-            Expr::Switch(i, arms) => {
-                let i = self.fold(i);
-                let arms: Vec<Expr> = arms.iter().map(|a| self.fold(a)).collect();
-                match self.eval(&i) {
-                    Some(v) if !arms.is_empty() => {
-                        let k = if v < 0.0 {
-                            0
-                        } else {
-                            (v.round() as usize).min(arms.len() - 1)
-                        };
-                        arms[k].clone()
-                    }
-                    _ => Expr::Switch(Box::new(i), arms),
-                }
-            }
-            Expr::Neg(a) => Expr::Neg(f(a)),
-            Expr::Quotient(a, b) => Expr::Quotient(f(a), f(b)),
-            Expr::Pow(a, b) => Expr::Pow(f(a), f(b)),
-            Expr::Atan2(a, b) => Expr::Atan2(f(a), f(b)),
-            Expr::Mod(a, b) => Expr::Mod(f(a), f(b)),
-            Expr::Unary(u, a) => Expr::Unary(*u, f(a)),
-            Expr::Compare(op, a, b) => Expr::Compare(*op, f(a), f(b)),
-            Expr::Clip(x, lo, hi) => Expr::Clip(f(x), f(lo), f(hi)),
-            Expr::Sum(v) => Expr::Sum(v.iter().map(|x| self.fold(x)).collect()),
-            Expr::Product(v) => Expr::Product(v.iter().map(|x| self.fold(x)).collect()),
-            Expr::Difference(v) => Expr::Difference(v.iter().map(|x| self.fold(x)).collect()),
-            Expr::Min(v) => Expr::Min(v.iter().map(|x| self.fold(x)).collect()),
-            Expr::Max(v) => Expr::Max(v.iter().map(|x| self.fold(x)).collect()),
-            Expr::Avg(v) => Expr::Avg(v.iter().map(|x| self.fold(x)).collect()),
-            Expr::And(v) => Expr::And(v.iter().map(|x| self.fold(x)).collect()),
-            Expr::Or(v) => Expr::Or(v.iter().map(|x| self.fold(x)).collect()),
-            Expr::Const(_) | Expr::Prop(_) | Expr::Table(_) => e.clone(),
+        let mut e = e.clone();
+        self.fold_in_place(&mut e);
+        e
+    }
+
+    /// [`Konst::fold`] on `e` itself.
+    fn fold_in_place(&mut self, e: &mut Expr) {
+        e.for_each_child_mut(&mut |c| self.fold_in_place(c));
+        let taken = match e {
+            Expr::IfThen(c, a, b) => match self.eval(c) {
+                Some(v) if v != 0.0 => Some(std::mem::replace(&mut **a, Expr::Const(0.0))),
+                Some(_) => Some(std::mem::replace(&mut **b, Expr::Const(0.0))),
+                None => None,
+            },
+            // JSBSim's switch: the argument at the index rounded to
+            // nearest, the first below 0, the last beyond
+            Expr::Switch(i, arms) if !arms.is_empty() => self.eval(i).map(|v| {
+                let k = if v < 0.0 {
+                    0
+                } else {
+                    (v.round() as usize).min(arms.len() - 1)
+                };
+                arms.swap_remove(k)
+            }),
+            _ => None,
+        };
+        if let Some(t) = taken {
+            *e = t;
         }
     }
 }
