@@ -75,18 +75,15 @@ pub(super) struct Gathered {
     pub(super) notes: Vec<String>,
 }
 
-/// Call `f` on the element `node`, or, if it has a `file` attribute, on the
-/// included file's root element (which must have the same name) and then on
-/// the local element (JSBSim merges the local children after the file's).
-fn with_include(
+/// `f` on the root element of the file `file` that `node` includes, found
+/// in `dirs`; the root must have `node`'s name.
+fn in_include<T>(
     ctx: &Ctx,
     node: Node,
+    file: &str,
     dirs: &[PathBuf],
-    f: &mut dyn FnMut(&Ctx, Node) -> Result<()>,
-) -> Result<()> {
-    let Some(file) = node.attribute("file") else {
-        return f(ctx, node);
-    };
+    f: impl FnOnce(&Ctx, Node) -> Result<T>,
+) -> Result<T> {
     let path = find_include(dirs, file).ok_or_else(|| {
         ctx.err(
             node,
@@ -107,7 +104,21 @@ fn with_include(
             ),
         ));
     }
-    f(&inner, top)?;
+    f(&inner, top)
+}
+
+/// Call `f` on the element `node`, or, if it has a `file` attribute, on the
+/// included file's root element (which must have the same name) and then on
+/// the local element (JSBSim merges the local children after the file's).
+fn with_include(
+    ctx: &Ctx,
+    node: Node,
+    dirs: &[PathBuf],
+    f: &mut dyn FnMut(&Ctx, Node) -> Result<()>,
+) -> Result<()> {
+    if let Some(file) = node.attribute("file") {
+        in_include(ctx, node, file, dirs, &mut *f)?;
+    }
     f(ctx, node)
 }
 
@@ -131,27 +142,7 @@ fn one_of_include<T>(
             "an element with both a `file` include and children of its own (flightlin reads one or the other here)",
         ));
     }
-    let path = find_include(dirs, file).ok_or_else(|| {
-        ctx.err(
-            node,
-            format!("include `{file}` not found in {}", list(dirs)),
-        )
-    })?;
-    let src = Source::read(&path)?;
-    let doc = src.parse()?;
-    let inner = Ctx { path: &path };
-    let top = doc.root_element();
-    if top.tag_name().name() != node.tag_name().name() {
-        return Err(inner.err(
-            top,
-            format!(
-                "expected <{}> (included from {})",
-                node.tag_name().name(),
-                ctx.path.display()
-            ),
-        ));
-    }
-    f(&inner, top)
+    in_include(ctx, node, file, dirs, f)
 }
 
 /// A flight-control or system section, and its top-level functions.

@@ -106,29 +106,12 @@ pub fn propulsion(ctx: &Ctx, node: Node, engine_dirs: &[PathBuf]) -> Result<Prop
                 let file = c
                     .attribute("file")
                     .ok_or_else(|| ctx.err(c, "an <engine> needs a file attribute"))?;
-                let path = find_include(engine_dirs, file).ok_or_else(|| {
-                    ctx.err(
-                        c,
-                        format!("engine file `{file}` not found in {}", list(engine_dirs)),
-                    )
-                })?;
-                let source = Source::read(&path)?;
-                let kind = {
-                    let doc = source.parse()?;
-                    doc.root_element().tag_name().name().to_string()
-                };
+                let kind = root_name(ctx, c, "engine", file, engine_dirs)?;
                 let th = ctx.need(c, "thruster")?;
                 let tfile = th
                     .attribute("file")
                     .ok_or_else(|| ctx.err(th, "a <thruster> needs a file attribute"))?;
-                let tpath = find_include(engine_dirs, tfile).ok_or_else(|| {
-                    ctx.err(
-                        th,
-                        format!("thruster file `{tfile}` not found in {}", list(engine_dirs)),
-                    )
-                })?;
-                let tsrc = Source::read(&tpath)?;
-                let thruster = tsrc.parse()?.root_element().tag_name().name().to_string();
+                let thruster = root_name(ctx, th, "thruster", tfile, engine_dirs)?;
                 let location = match ctx.child(th, "location") {
                     Some(l) => location_in(ctx, l)?,
                     None => match ctx.child(c, "location") {
@@ -149,6 +132,26 @@ pub fn propulsion(ctx: &Ctx, node: Node, engine_dirs: &[PathBuf]) -> Result<Prop
         }
     }
     Ok(p)
+}
+
+/// The root element's name of the `what` file `file` (an engine or a
+/// thruster) that `node` names, found in `dirs`.
+fn root_name(
+    ctx: &Ctx,
+    node: Node,
+    what: &str,
+    file: &str,
+    dirs: &[PathBuf],
+) -> Result<String, Error> {
+    let path = find_include(dirs, file).ok_or_else(|| {
+        ctx.err(
+            node,
+            format!("{what} file `{file}` not found in {}", list(dirs)),
+        )
+    })?;
+    let source = Source::read(&path)?;
+    let doc = source.parse()?;
+    Ok(doc.root_element().tag_name().name().to_string())
 }
 
 /// The thruster's position relative to the CG (ft, body axes).
