@@ -238,10 +238,16 @@ const G0_FT: f64 = 9.80665 / FT;
 const EARTH_RADIUS_FT: f64 = 6356766.0 / FT;
 
 /// The standard atmosphere's lapse rate of each layer (R/ft) and density
-/// at the base of each layer (slug/ft^3), computed as FGStandardAtmosphere
-/// does (`CalculateLapseRates`, `CalculatePressureBreakpoints`,
-/// `CalculateStdDensityBreakpoints`).
-fn std_layers() -> ([f64; 8], [f64; 9]) {
+/// at the base of each layer (slug/ft^3), computed once as
+/// FGStandardAtmosphere does (`CalculateLapseRates`,
+/// `CalculatePressureBreakpoints`, `CalculateStdDensityBreakpoints`).
+fn std_layers() -> &'static ([f64; 8], [f64; 9]) {
+    static LAYERS: std::sync::OnceLock<([f64; 8], [f64; 9])> = std::sync::OnceLock::new();
+    LAYERS.get_or_init(compute_std_layers)
+}
+
+/// [`std_layers`], computed.
+fn compute_std_layers() -> ([f64; 8], [f64; 9]) {
     let r = reng0();
     let mut lapse = [0.0; 8];
     for (b, l) in lapse.iter_mut().enumerate() {
