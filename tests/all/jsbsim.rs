@@ -158,19 +158,43 @@ fn set_holds_a_property_and_cuts_what_writes_it() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("fcs/no-such"));
 }
 
-/// Write a broken copy of the mini aircraft and check the error.
-fn broken(edit: impl Fn(&str) -> String, expect: &[&str]) {
+/// A copy of the mini aircraft as `aircraft/NAME/NAME.xml` in a fresh
+/// temporary JSBSim tree: its main file edited by `edit` if given (an edit
+/// that changes nothing fails the test), its flight control replaced by
+/// `fcs` if given. Returns the tree (to remove) and the main file.
+fn mini_copy(
+    name: &str,
+    edit: Option<&dyn Fn(&str) -> String>,
+    fcs: Option<&str>,
+) -> (std::path::PathBuf, std::path::PathBuf) {
     let dir = tempdir();
-    let d = dir.join("aircraft/bad");
+    let d = dir.join("aircraft").join(name);
     std::fs::create_dir_all(d.join("Systems")).expect("mkdir");
     std::fs::create_dir_all(d.join("Engines")).expect("mkdir");
     let src = "tests/data/jsbsim/aircraft/mini";
     for f in ["Systems/fcs.xml", "Engines/jet.xml", "Engines/direct.xml"] {
         std::fs::copy(format!("{src}/{f}"), d.join(f)).expect("copy");
     }
+    if let Some(text) = fcs {
+        std::fs::write(d.join("Systems/fcs.xml"), text).expect("write");
+    }
     let text = std::fs::read_to_string(MINI).expect("read");
-    let path = d.join("bad.xml");
-    std::fs::write(&path, edit(&text)).expect("write");
+    let main = match edit {
+        Some(e) => {
+            let edited = e(&text);
+            assert_ne!(edited, text, "the edit of {name} changes nothing");
+            edited
+        }
+        None => text,
+    };
+    let path = d.join(format!("{name}.xml"));
+    std::fs::write(&path, main).expect("write");
+    (dir, path)
+}
+
+/// Write a broken copy of the mini aircraft and check the error.
+fn broken(edit: impl Fn(&str) -> String, expect: &[&str]) {
+    let (dir, path) = mini_copy("bad", Some(&edit), None);
     let out = flightlin(&["trim", path.to_str().expect("utf8"), "--speed", "60"], "");
     assert_eq!(
         out.status.code(),
@@ -268,17 +292,7 @@ const LOOP_FCS: &str = r#"<?xml version="1.0"?>
 #[test]
 fn an_algebraic_loop_is_solved_with_exact_derivatives() {
     use num_dual::{Dual2_64, Dual64};
-    let dir = tempdir();
-    let d = dir.join("aircraft/looped");
-    std::fs::create_dir_all(d.join("Systems")).expect("mkdir");
-    std::fs::create_dir_all(d.join("Engines")).expect("mkdir");
-    let src = "tests/data/jsbsim/aircraft/mini";
-    for f in ["Engines/jet.xml", "Engines/direct.xml"] {
-        std::fs::copy(format!("{src}/{f}"), d.join(f)).expect("copy");
-    }
-    std::fs::write(d.join("Systems/fcs.xml"), LOOP_FCS).expect("write");
-    let path = d.join("looped.xml");
-    std::fs::copy(MINI, &path).expect("copy");
+    let (dir, path) = mini_copy("looped", None, Some(LOOP_FCS));
     let ac = flightlin::io::jsbsim::load(&path).expect("load");
     let x_id = ac
         .aero
@@ -378,18 +392,10 @@ fn jsbsim_options_for_other_files_are_refused() {
 /// logs: they declare nothing (the gear stays down, JSBSim's default).
 #[test]
 fn output_sections_declare_no_properties() {
-    let dir = tempdir();
-    let d = dir.join("aircraft/logged");
-    std::fs::create_dir_all(d.join("Systems")).expect("mkdir");
-    std::fs::create_dir_all(d.join("Engines")).expect("mkdir");
-    let src = "tests/data/jsbsim/aircraft/mini";
-    for f in ["Systems/fcs.xml", "Engines/jet.xml", "Engines/direct.xml"] {
-        std::fs::copy(format!("{src}/{f}"), d.join(f)).expect("copy");
-    }
-    let text = std::fs::read_to_string(MINI).expect("read");
     // the drag's constant times the gear position, and an output section
     // that lists the gear position
-    let edited = text
+    let edit = |text: &str| {
+        text
         .replace(
             "<value> 0.03 </value>",
             "<product> <value> 0.03 </value> <property>gear/gear-pos-norm</property> </product>",
@@ -397,10 +403,9 @@ fn output_sections_declare_no_properties() {
         .replace(
             "</fdm_config>",
             "<output name=\"log.csv\" type=\"CSV\" rate=\"10\"><property>gear/gear-pos-norm</property></output>\n</fdm_config>",
-        );
-    assert_ne!(edited, text);
-    let path = d.join("logged.xml");
-    std::fs::write(&path, edited).expect("write");
+        )
+    };
+    let (dir, path) = mini_copy("logged", Some(&edit), None);
     let pt = r#"{"altitude":1000,"airspeed":50,"alpha":0.05,"beta":0}"#;
     let a = flightlin(&["actions", MINI, "--points", "-"], pt);
     let b = flightlin(
@@ -421,19 +426,10 @@ fn output_sections_declare_no_properties() {
 /// and every residual below the trim's tolerance.
 #[test]
 fn an_asymmetric_aircraft_trims_straight_with_the_lateral_unknowns() {
-    let dir = tempdir();
-    let d = dir.join("aircraft/lopsided");
-    std::fs::create_dir_all(d.join("Systems")).expect("mkdir");
-    std::fs::create_dir_all(d.join("Engines")).expect("mkdir");
-    let src = "tests/data/jsbsim/aircraft/mini";
-    for f in ["Systems/fcs.xml", "Engines/jet.xml", "Engines/direct.xml"] {
-        std::fs::copy(format!("{src}/{f}"), d.join(f)).expect("copy");
-    }
     // the empty CG 3 in right of the centreline, and a rolling moment from
     // the aileron and sideslip to balance it
-    let text = std::fs::read_to_string(MINI).expect("read");
-    let edited = text
-        .replace(
+    let edit = |text: &str| {
+        text.replace(
             "<x> 96 </x> <y> 0 </y> <z> -2 </z>",
             "<x> 96 </x> <y> 3 </y> <z> -2 </z>",
         )
@@ -472,10 +468,9 @@ fn an_asymmetric_aircraft_trims_straight_with_the_lateral_unknowns() {
       </function>
     </axis>
   </aerodynamics>"#,
-        );
-    assert_ne!(edited, text);
-    let path = d.join("lopsided.xml");
-    std::fs::write(&path, edited).expect("write");
+        )
+    };
+    let (dir, path) = mini_copy("lopsided", Some(&edit), None);
     let p = path.to_str().expect("utf8");
     let out = flightlin(&["trim", p, "--speed", "60", "--format", "json"], "");
     assert!(
