@@ -261,6 +261,68 @@ impl Konst<'_> {
     }
 }
 
+/// Where a property's value comes from, as the resolver finds it: a fixed
+/// source, or a definition (its expression, why it has no steady state if
+/// so, and where it is written).
+enum Src {
+    Fixed(PropSource),
+    Def(Expr, Option<String>, Place),
+}
+
+/// A property's state in the resolver's depth-first walk.
+#[derive(Clone, Copy, PartialEq)]
+enum Mark {
+    New,
+    Visiting,
+    Done,
+}
+
+/// The resolver's depth-first walk over the properties.
+#[derive(Default)]
+struct Walk {
+    marks: HashMap<PropId, Mark>,
+    /// The fixed sources found.
+    sources: HashMap<PropId, PropSource>,
+    /// The expressions of the definitions found.
+    exprs: HashMap<PropId, Expr>,
+    /// The definitions in dependency order.
+    order: Vec<PropId>,
+    /// Where each definition's steps begin in `order` (for loops).
+    begins: HashMap<PropId, usize>,
+    /// The definitions being visited, with their reads still to visit.
+    stack: Vec<(PropId, Vec<PropId>)>,
+}
+
+impl Walk {
+    /// Enter `id`, whose source is `src`: a fixed source is done; a
+    /// definition is visited (its reads pushed), or an error if it has no
+    /// steady state.
+    fn push(&mut self, id: PropId, src: Src) -> Result<()> {
+        self.begins.insert(id, self.order.len());
+        match src {
+            Src::Fixed(s) => {
+                self.sources.insert(id, s);
+                self.marks.insert(id, Mark::Done);
+            }
+            Src::Def(e, unsupported, place) => {
+                if let Some(why) = unsupported {
+                    return Err(Error::File {
+                        path: place.file.clone(),
+                        reason: format!("line {}: <{}>: {why}", place.line, place.element),
+                    });
+                }
+                let mut kids = Vec::new();
+                e.reads(&mut kids);
+                kids.reverse();
+                self.exprs.insert(id, e);
+                self.marks.insert(id, Mark::Visiting);
+                self.stack.push((id, kids));
+            }
+        }
+        Ok(())
+    }
+}
+
 /// The source of each property reached from `roots`, and the program in
 /// dependency order.
 pub(super) fn resolve(g: &mut Gathered, opts: &Options, roots: &[&Expr]) -> Result<Resolved> {
@@ -289,10 +351,6 @@ pub(super) fn resolve(g: &mut Gathered, opts: &Options, roots: &[&Expr]) -> Resu
             tied.insert(&d.name);
         }
         last.insert(d.name.clone(), i);
-    }
-    enum Src {
-        Fixed(PropSource),
-        Def(Expr, Option<String>, Place),
     }
     let mut memo: HashMap<PropId, Option<f64>> = HashMap::new();
     // the source of an interned id; may intern more (aliases)
@@ -363,18 +421,7 @@ pub(super) fn resolve(g: &mut Gathered, opts: &Options, roots: &[&Expr]) -> Resu
         })
     };
 
-    #[derive(Clone, Copy, PartialEq)]
-    enum Mark {
-        New,
-        Visiting,
-        Done,
-    }
-    let mut marks: HashMap<PropId, Mark> = HashMap::new();
-    let mut sources: HashMap<PropId, PropSource> = HashMap::new();
-    let mut exprs: HashMap<PropId, Expr> = HashMap::new();
-    let mut order: Vec<PropId> = Vec::new();
-    // where each definition's steps begin in `order` (for loops)
-    let mut begins: HashMap<PropId, usize> = HashMap::new();
+    let mut w = Walk::default();
     // the open loop: (target, the id standing for it in the loop, path)
     let mut open: Option<(PropId, PropId, String)> = None;
     // the loops found: (var, target, first step, last step, initial, path)
@@ -383,74 +430,39 @@ pub(super) fn resolve(g: &mut Gathered, opts: &Options, roots: &[&Expr]) -> Resu
     for r in roots {
         r.reads(&mut reads);
     }
-    // iterative DFS: (id, children pending)
-    let mut stack: Vec<(PropId, Vec<PropId>)> = Vec::new();
     for &start in &reads {
-        if marks.contains_key(&start) {
+        if w.marks.contains_key(&start) {
             continue;
         }
-        let mut push = |g: &mut Gathered,
-                        id: PropId,
-                        marks: &mut HashMap<PropId, Mark>,
-                        sources: &mut HashMap<PropId, PropSource>,
-                        exprs: &mut HashMap<PropId, Expr>,
-                        stack: &mut Vec<(PropId, Vec<PropId>)>,
-                        begins: &mut HashMap<PropId, usize>,
-                        at: usize|
-         -> Result<()> {
-            begins.insert(id, at);
-            match source_of(g, id)? {
-                Src::Fixed(s) => {
-                    sources.insert(id, s);
-                    marks.insert(id, Mark::Done);
-                }
-                Src::Def(e, unsupported, place) => {
-                    if let Some(why) = unsupported {
-                        return Err(Error::File {
-                            path: place.file.clone(),
-                            reason: format!("line {}: <{}>: {why}", place.line, place.element),
-                        });
-                    }
-                    let mut kids = Vec::new();
-                    e.reads(&mut kids);
-                    kids.reverse();
-                    exprs.insert(id, e);
-                    marks.insert(id, Mark::Visiting);
-                    stack.push((id, kids));
-                }
-            }
-            Ok(())
-        };
-        push(
-            g,
-            start,
-            &mut marks,
-            &mut sources,
-            &mut exprs,
-            &mut stack,
-            &mut begins,
-            order.len(),
-        )?;
-        while let Some((id, kids)) = stack.last_mut() {
+        let src = source_of(g, start)?;
+        w.push(start, src)?;
+        while let Some((id, kids)) = w.stack.last_mut() {
             let id = *id;
             match kids.pop() {
                 None => {
-                    marks.insert(id, Mark::Done);
-                    order.push(id);
-                    stack.pop();
+                    w.marks.insert(id, Mark::Done);
+                    w.order.push(id);
+                    w.stack.pop();
                     if let Some((target, var, path)) = open.take_if(|o| o.0 == id) {
                         let initial = held
                             .get(&g.names.names[target.index()])
                             .copied()
                             .unwrap_or(0.0);
-                        loops.push((var, target, begins[&target], order.len() - 1, initial, path));
+                        loops.push((
+                            var,
+                            target,
+                            w.begins[&target],
+                            w.order.len() - 1,
+                            initial,
+                            path,
+                        ));
                     }
                 }
-                Some(k) => match marks.get(&k).copied().unwrap_or(Mark::New) {
+                Some(k) => match w.marks.get(&k).copied().unwrap_or(Mark::New) {
                     Mark::Done => {}
                     Mark::Visiting => {
-                        let pos = stack.iter().position(|(s, _)| *s == k).unwrap_or(0);
-                        let cycle: Vec<&str> = stack[pos..]
+                        let pos = w.stack.iter().position(|(s, _)| *s == k).unwrap_or(0);
+                        let cycle: Vec<&str> = w.stack[pos..]
                             .iter()
                             .map(|(s, _)| g.names.names[s.index()].as_str())
                             .chain(std::iter::once(g.names.names[k.index()].as_str()))
@@ -464,8 +476,8 @@ pub(super) fn resolve(g: &mut Gathered, opts: &Options, roots: &[&Expr]) -> Resu
                                 let place = g.names.places[k.index()].clone();
                                 let name = format!("{} (loop)", g.names.names[k.index()]);
                                 let var = g.names.intern(&name, || place);
-                                sources.insert(var, PropSource::Held(0.0));
-                                marks.insert(var, Mark::Done);
+                                w.sources.insert(var, PropSource::Held(0.0));
+                                w.marks.insert(var, Mark::Done);
                                 open = Some((k, var, path));
                                 var
                             }
@@ -483,27 +495,25 @@ pub(super) fn resolve(g: &mut Gathered, opts: &Options, roots: &[&Expr]) -> Resu
                                 });
                             }
                         };
-                        if let Some(e) = exprs.get_mut(&id) {
+                        if let Some(e) = w.exprs.get_mut(&id) {
                             e.map_props(&|p| if p == k { var } else { p });
                         }
                     }
                     Mark::New => {
-                        push(
-                            g,
-                            k,
-                            &mut marks,
-                            &mut sources,
-                            &mut exprs,
-                            &mut stack,
-                            &mut begins,
-                            order.len(),
-                        )?;
+                        let src = source_of(g, k)?;
+                        w.push(k, src)?;
                     }
                 },
             }
         }
     }
     // compact ids: every property reached, in the order first named
+    let Walk {
+        sources,
+        mut exprs,
+        order,
+        ..
+    } = w;
     let mut reached: Vec<PropId> = sources.keys().chain(order.iter()).copied().collect();
     reached.sort_by_key(|id| id.0);
     reached.dedup();
@@ -527,7 +537,7 @@ pub(super) fn resolve(g: &mut Gathered, opts: &Options, roots: &[&Expr]) -> Resu
     let program = order
         .iter()
         .map(|id| {
-            let mut e = exprs[id].clone();
+            let mut e = exprs.remove(id).expect("every step has its expression");
             e.map_props(&|p| map[&p]);
             (map[id], e)
         })
